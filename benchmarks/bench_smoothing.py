@@ -12,7 +12,7 @@ run, unless ``--no-reference``.
             per-mesh caches filled) and warm (second run on the same solver) [< 0.5 s after precomputation]
   geodesic  t = 0 on a long Dijkstra path (~100k faces), large allowable region (rings = 60), next to
             potpourri3d's EdgeFlipGeodesicSolver on the same path in the same run [<= 3x its time, length
-            within 0.5 %]
+            within 0.5 %]; also with straighten="sleeve" (strip shortest paths, Python reference)
   compile   the numba engine: first call in a fresh process with an empty cache (compilation), with the
             cache filled (loading), and a warm call (full runs only)
 
@@ -177,6 +177,15 @@ def bench_geodesic(n_grid, iterations, engines):
                 f"length {100 * (res.curve.length - L) / L:+.3f} %"
             )
         rows.append((f"geodesic {engine} ({len(curve)} pts, {mesh.n_faces} faces)", loop, note))
+    # the same workload with the strip shortest-path acceleration (runs in the Python reference)
+    loop, call, res = timed_smooth(mesh, curve, "compiled", straighten="sleeve", **params)
+    note = f"call {call:.3f} s; {res.iterations} it, {res.reason}, L={res.curve.length:.5f}"
+    if L is not None:
+        note += (
+            f"; vs edge-flip: loop {loop / t_ref:.2f}x, call {call / t_ref:.2f}x its time, "
+            f"length {100 * (res.curve.length - L) / L:+.4f} %"
+        )
+    rows.append((f'geodesic straighten="sleeve" ({len(curve)} pts)', loop, note))
     if pp3d is None:
         rows.append(("geodesic potpourri3d", float("nan"), "potpourri3d not installed"))
     else:

@@ -62,6 +62,20 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
 ``target_band``
     testAbortCriteria 2, "desired overall curvature reached": ``"tau"`` (default) stops once
     K ≤ (1 + τ)·t·K0; ``"none"`` once K ≤ t·K0.
+``straighten``
+    ``"none"`` (default): the method as published. ``"sleeve"`` (an acceleration of ours, not in the paper):
+    before each sweep, every run of free points with κ_d = 0 (all of them at t = 0) jumps to the shortest
+    path through the triangle strip it crosses, including the fan on the inner side of each vertex point
+    (the funnel algorithm, :mod:`meshlines.sleeve`), repeated until the curve gets no shorter. That is the
+    limit of the per-point t = 0 moves on the run, reached at once: a one-sided bend of a long curve only
+    redistributes its turning under single-point moves (Lemma 2), so the plain method converges to the
+    geodesic diffusively, in a number of iterations growing with the square of the curve's point count
+    (a 191-point Dijkstra path on a 99k-face saddle: +6.8 % in length after it stalls, +1.1 % after 20,000
+    iterations), and it stays on vertices of positive curvature (+1.0 % on an icosphere). With
+    ``"sleeve"`` both end on potpourri3d's edge-flip geodesic (equal length to 1e-6) in one or two
+    iterations. The runs are judged by the same safeguard as single moves, so the invariants hold; the
+    passes run in the Python reference (``CurveSmoother`` falls back to it for this option). At t > 0 only
+    the points with κ⁰ = 0 take part.
 
 The monotonicity safeguard of spec §2.10 accepts a move only if the local sum Σ|κ| over the moved point and
 its neighbours does not grow by more than ``safeguard_tol`` (relative, default 0.05) of that local sum; the
@@ -117,6 +131,7 @@ from meshlines.geometry import (
 )
 from meshlines.initial_curves import curve_on_mesh
 from meshlines.mesh import Mesh, require_manifold
+from meshlines.sleeve import strip_shortest_path
 from meshlines.surface_curve import EDGE, VERTEX, SurfaceCurve, SurfacePoint, point_faces
 
 from . import _lawonn2014_sweep as _sweep
@@ -127,6 +142,7 @@ _EPS_S = 1e-6  # edge parameter snapping tolerance (relative to the edge)
 _EPS_THETA = 1e-6  # side-angle admissibility margin below π
 _EPS_KAPPA = 1e-9  # |κ| treated as zero when the desired curvature is zero
 _BISECT = 40
+_SLEEVE_PASSES = 200  # strip passes per iteration with straighten="sleeve"
 
 DESIRED = ("per_point", "length_weighted", "uniform")
 TAU_MODES = ("curvature", "angle")
@@ -134,6 +150,7 @@ STEPS = ("desired", "full", "damped", "fixed", "bounded")
 REGIONS = ("rollback", "freeze")
 ORDERS = ("sequential", "simultaneous")
 TARGET_BANDS = ("tau", "none")
+STRAIGHTEN = ("none", "sleeve")
 
 
 def _desired_crossing(P, Q, ell, s, s_end, kd):
@@ -305,6 +322,7 @@ class CurveSmoother:
         growth_tol=1e-3,
         lemma2_shortcut=True,
         patience=3,
+        straighten="none",
         callback=None,
     ):
         """Smooth ``curve`` (a :class:`SurfaceCurve`, or control vertex ids joined by Dijkstra paths).
@@ -343,6 +361,10 @@ class CurveSmoother:
             The "no further decrease" criterion fires after this many consecutive iterations whose
             decrease of K is below 1e-6·K0 (a single iteration can stall within the safeguard tolerance
             while the curve still moves).
+        straighten : {"none", "sleeve"}
+            ``"sleeve"`` accelerates t = 0 on long curves: before each sweep, every run of free edge points
+            whose desired curvature is zero jumps to the shortest path through its triangle strip (see the
+            module documentation). ``"none"`` (default) is the method as published.
         callback : callable, optional
             Called as ``callback(iteration, curve)`` with a validated :class:`SurfaceCurve` after every
             completed iteration (for live displays and invariant checks).
@@ -369,6 +391,7 @@ class CurveSmoother:
         if not isinstance(lemma2_shortcut, bool):
             raise TypeError(f"lemma2_shortcut: expected a bool, got {type(lemma2_shortcut).__name__}")
         patience = check_int(patience, name="patience", minimum=1)
+        straighten = check_choice(straighten, STRAIGHTEN, name="straighten")
         curve = curve_on_mesh(m, curve, closed=closed)
         params = dict(
             t=t,
@@ -387,14 +410,17 @@ class CurveSmoother:
             growth_tol=growth_tol,
             patience=patience,
             lemma2_shortcut=lemma2_shortcut,
+            straighten=straighten,
         )
         if callback is not None and not callable(callback):
             raise TypeError(f"callback: expected a callable, got {type(callback).__name__}")
         engine = check_choice(self._engine, ("compiled", "reference"), name="_engine")
         fast = None
-        if engine == "compiled" and _CompiledRun.supports(curve, params):
-            # per-mesh and per-curve precomputation: engine tables, allowable radii, the initial state
+        if engine == "compiled":
+            # the allowable radii by the compiled breadth-first search (the values the reference computes)
             self._fill_radius_cache(curve.points, rings)
+        if engine == "compiled" and _CompiledRun.supports(curve, params):
+            # per-mesh and per-curve precomputation: engine tables, the initial state
             fast = _CompiledRun(self, curve, params, self._sweep_tables())
             fast.callback = callback
             if not fast.initialize():
@@ -693,6 +719,8 @@ class _Run:
             for _attempt in range(2):
                 for cp in self.pts:
                     cp.start = self.xyz(cp.sp)
+                if p["straighten"] == "sleeve":
+                    self.straighten_runs()
                 self.sweep()
                 reason = self.test_abort_criteria()
                 if reason == "allowable_region":
@@ -761,6 +789,137 @@ class _Run:
         h = dict(iteration=it, K=float(K), n_points=len(self.pts), max_displacement=disp)
         h.update(self.stats)
         return h
+
+    def straighten_runs(self):
+        """``straighten="sleeve"``: repeat :meth:`straighten_pass` until the curve gets no shorter (at most
+        ``_SLEEVE_PASSES`` times). Each pass can only move the curve across the fans next to it, so a curve
+        far from the geodesic needs many passes; they cost much less than sweeps."""
+        for _ in range(_SLEEVE_PASSES):
+            before = self.length()
+            self.straighten_pass()
+            if self.length() >= before * (1 - 1e-12):
+                break
+
+    def straighten_pass(self):
+        """One pass: move runs of zero-target points onto their strip's shortest path.
+
+        A run is a maximal sequence of free points with κ_d = 0 between two other curve points, its anchors.
+        Each edge point contributes its edge as a portal; each vertex point v the spokes of its side with the
+        smaller angle (getNeighborSets / selectNeighbor of the vertex split), so the strip contains the fan a
+        split of v would cross. :func:`meshlines.sleeve.strip_shortest_path` gives the shortest path from
+        anchor to anchor through that strip (the funnel algorithm): the limit of the t = 0 sweeps on the run
+        with the anchors held, where a vertex point is split as soon as the straight line passes beside it.
+        The path replaces the run only if it keeps the adjacency invariant, puts no free point on a boundary
+        vertex, keeps every point in its allowable region, and passes the monotonicity safeguard on Σ|κ| over
+        the anchors and the run. New points take the bookkeeping of the points whose portals they cross
+        (several: merged as in H2; a split vertex: copied); points that reach an anchor merge into it.
+        """
+        m = self.mesh
+        first_cp = self.pts[0]
+
+        def portals_of(k):
+            cp = self.pts[k]
+            if cp.fixed or cp.kd > 0.0:
+                return None
+            if cp.sp.kind == EDGE:
+                return [cp.sp.verts]
+            if cp.sp.kind != VERTEX or self.boundary_vertex(cp.sp.verts[0]):
+                return None
+            v = cp.sp.verts[0]
+            _, sides = self.get_neighbor_sets_vertex(k)
+            sides = [s for s in sides if s[1]]
+            if not sides:
+                return None
+            _, side = min(sides, key=lambda s: s[0])
+            return [(v, w) for w, _ in side]
+
+        forced = False
+        if self.closed:
+            # start the list at an anchor, so that no run wraps around the end of the list; a loop of
+            # members only gets one, at a place that moves from pass to pass
+            r = next((k for k in range(len(self.pts)) if portals_of(k) is None), None)
+            if r is None:
+                forced = True
+                self._sleeve_turn = getattr(self, "_sleeve_turn", 0) + 1
+                r = (self._sleeve_turn * (len(self.pts) // 3 + 1)) % len(self.pts)
+            self.pts = self.pts[r:] + self.pts[:r]
+        i = 1 if forced else 0
+        while i < len(self.pts):
+            pts = self.pts
+            n = len(pts)
+            edges, owner = [], []
+            j = i
+            while j < n:
+                pj = portals_of(j)
+                if pj is None:
+                    break
+                if j > i and pts[j - 1].sp.kind == VERTEX and pts[j].sp.kind == VERTEX:
+                    # two consecutive vertex points strip through different sides: the path crosses the
+                    # edge between them
+                    u, v = pts[j - 1].sp.verts[0], pts[j].sp.verts[0]
+                    if not (set(m.edge_faces[m.edge_id(*edges[-1])]) & set(m.edge_faces[m.edge_id(*pj[0])])):
+                        edges.append((u, v))
+                        owner.append(j - 1)
+                edges += pj
+                owner += [j] * len(pj)
+                j += 1
+            if j == i:
+                i += 1
+                continue
+            ia, ib = i - 1, j  # ib == n only on a closed curve: the anchor is pts[0]
+            i = j
+            if ia < 0 or (ib > n - 1 and not self.closed) or len(edges) < 2:
+                continue
+            A, B = pts[ia], pts[ib % n]
+            crossing = strip_shortest_path(m, A.sp, edges, B.sp)
+            if crossing is None:
+                continue
+            res = []  # (surface point, owners)
+            for sp, k in zip(crossing, owner):
+                if res and res[-1][0] == sp:
+                    if k not in res[-1][1]:
+                        res[-1][1].append(k)
+                else:
+                    res.append((sp, [k]))
+            dropped_a = [k for k in res[0][1]] if res and res[0][0] == A.sp else []
+            dropped_b = [k for k in res[-1][1]] if res and res[-1][0] == B.sp else []
+            res = [r for r in res if r[0] != A.sp and r[0] != B.sp]
+            if any(sp.kind == VERTEX and self.boundary_vertex(sp.verts[0]) for sp, _ in res):
+                continue
+            seq = [A.sp] + [sp for sp, _ in res] + [B.sp]
+            if any(u == w or not (point_faces(m, u) & point_faces(m, w)) for u, w in zip(seq, seq[1:])):
+                continue
+            new = []
+            for sp, ks in res:
+                keep = pts[ks[0]].copy()
+                self._merge_into(keep, [pts[k] for k in ks[1:]])
+                keep.sp = sp
+                new.append(keep)
+            if not all(self.in_region(c, c.sp) for c in new):
+                continue
+            kept = {k for _, ks in res for k in ks}
+            A2, B2 = A.copy(), B.copy()
+            self._merge_into(A2, [pts[k] for k in dropped_a if k not in kept])
+            self._merge_into(B2, [pts[k] for k in dropped_b if k not in kept and k not in dropped_a])
+            if ib % n == ia:  # a loop with one anchor: it is both ends of the run
+                self._merge_into(A2, [pts[k] for k in dropped_b if k not in kept and k not in dropped_a])
+                B2 = A2
+            before = self._range_abs(ia, ib)
+            trial = pts[:ia] + [A2] + new + ([B2] + pts[ib + 1 :] if ib < n else [])
+            if ib >= n:
+                trial[0] = B2
+            self.pts = trial
+            after = self._range_abs(ia, ia + len(new) + 1)
+            if self.accept(before, after):
+                self.stats["moves"] += len(new)
+                i = ia + len(new) + 1
+                continue
+            self.pts = pts
+        if self.closed:
+            # back to the original start where that point still exists
+            k = next((k for k, cp in enumerate(self.pts) if cp is first_cp), None)
+            if k:
+                self.pts = self.pts[k:] + self.pts[:k]
 
     def sweep(self):
         """One relocation pass over all curve points, in the configured ``order``."""
@@ -1371,7 +1530,7 @@ class _CompiledRun:
     @staticmethod
     def supports(curve, params):
         """The sequential sweep on vertex and edge points in canonical form (everything the method creates)."""
-        if params["order"] != "sequential":
+        if params["order"] != "sequential" or params.get("straighten", "none") != "none":
             return False
         for sp in curve.points:
             if sp.kind == VERTEX:
@@ -1544,4 +1703,5 @@ class Lawonn2014(_SolverEntry):
         safeguard_tol=0.05,
         patience=3,
         lemma2_shortcut=True,
+        straighten="none",
     )

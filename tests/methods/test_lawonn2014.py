@@ -8,7 +8,7 @@ import pytest
 from meshlines import CurveError, Mesh, SurfaceCurve, SurfacePoint, total_geodesic_curvature
 from meshlines.initial_curves import dijkstra_curve
 from meshlines.methods import CurveSmoother, smooth_curve
-from meshlines.testing import cubic_height, icosphere, vertex_curve, zigzag_path
+from meshlines.testing import cubic_height, icosphere, torus, vertex_curve, zigzag_path
 from meshlines.testing import graph_grid as grid_mesh
 
 # ------------------------------------------------------------------------------------------------------------
@@ -533,3 +533,94 @@ def test_closed_form_desired_crossing_matches_bisection():
         assert u is not None and abs(u - hi) < 1e-9
         checked += 1
     assert checked > 1000
+
+
+# ------------------------------------------------------------------------------------------------------------
+# straighten="sleeve": t = 0 accelerated by the strip shortest path
+
+
+def _edge_flip_length(pp3d, mesh, curve):
+    path = [p.verts[0] for p in curve]
+    solver = pp3d.EdgeFlipGeodesicSolver(mesh.V, mesh.F)
+    if curve.closed:
+        P = solver.find_geodesic_loop(path)
+        P = np.vstack([P, P[:1]])
+    else:
+        P = solver.find_geodesic_path_poly(path)
+    return float(np.linalg.norm(np.diff(P, axis=0), axis=1).sum()), P
+
+
+@pytest.mark.parametrize("case", ["saddle", "cubic", "sphere"])
+def test_sleeve_straightening_reaches_the_edge_flip_geodesic(case):
+    """t = 0 with straighten="sleeve" ends on the locally shortest path of potpourri3d's edge-flip solver
+    started from the same Dijkstra path: equal length to 1e-6 and within a tenth of an edge in Hausdorff
+    distance, after few iterations (the plain method needs hundreds; see the test above)."""
+    pp3d = pytest.importorskip("potpourri3d")
+    if case == "saddle":
+        n = 41
+        mesh = grid_mesh(n, height=lambda x, y: 0.3 * (x * x - y * y))
+        ctrl = [4 * n + 2, 20 * n + 37]
+    elif case == "cubic":
+        mesh = cubic_surface(np.random.default_rng(5).uniform(-0.75, 0.75, 7))
+        ctrl = [2 * 41 + 3, 30 * 41 + 10, 35 * 41 + 37]
+    else:
+        mesh = icosphere(3)
+        ctrl = [0, 300]
+    curve = dijkstra_curve(mesh, ctrl)
+    L_ref, P_ref = _edge_flip_length(pp3d, mesh, curve)
+    assert curve.length > L_ref * 1.01
+    res = _check_invariants(
+        mesh, curve, t=0.0, tau=0.0, iterations=30, rings=40, step="desired", straighten="sleeve"
+    )
+    assert res.iterations < 15
+    assert abs(res.curve.length - L_ref) / L_ref < 1e-6
+    assert hausdorff(res.curve.positions, P_ref) < 0.1 * mesh.mean_edge_length
+    # the plain method on the same input is still far from it after the same number of iterations
+    plain = smooth_curve(mesh, curve, t=0.0, tau=0.0, iterations=30, rings=40, step="desired")
+    assert plain.curve.length > res.curve.length * (1 + 1e-4)
+
+
+def test_sleeve_straightening_closed_loop_on_a_torus():
+    """A zig-zag loop around the tube of a torus shortens to a meridian: the length of potpourri3d's
+    geodesic loop from the same vertex loop, with every point free."""
+    pp3d = pytest.importorskip("potpourri3d")
+    mesh = torus(n_major=40, n_minor=16)
+    nv = 16
+    ctrl = [0 * nv + 0, 2 * nv + 5, 0 * nv + 10]  # vertex (i, j) = i * n_minor + j: around the tube
+    curve = dijkstra_curve(mesh, ctrl, closed=True)
+    L_ref, _ = _edge_flip_length(pp3d, mesh, curve)
+    assert curve.length > L_ref * 1.01
+    res = _check_invariants(
+        mesh, curve, t=0.0, tau=0.0, iterations=30, rings=20, step="desired", straighten="sleeve"
+    )
+    assert res.curve.closed
+    assert abs(res.curve.length - L_ref) / L_ref < 1e-3
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_sleeve_straightening_keeps_invariants_on_random_meshes(seed):
+    """On-surface curves, K non-increasing within growth_tol, allowable region (small rings: the region
+    binds), fixed end points, for t = 0 and for t > 0 (where only the points with κ⁰ = 0 take part)."""
+    for mesh, curve, params in random_cases(6, seed):
+        _check_invariants(mesh, curve, iterations=10, straighten="sleeve", **params)
+
+
+def test_sleeve_straightening_is_rigid_motion_invariant():
+    rng = np.random.default_rng(11)
+    mesh = cubic_surface(rng.uniform(-0.5, 0.5, 7))
+    ctrl = [2 * 41 + 3, 30 * 41 + 30]
+    params = dict(t=0.0, tau=0.0, iterations=10, rings=20, step="desired", straighten="sleeve")
+    res = smooth_curve(mesh, dijkstra_curve(mesh, ctrl), **params)
+    Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    if np.linalg.det(Q) < 0:
+        Q[:, 0] *= -1
+    moved = mesh.transformed(R=Q, t=[1.0, -2.0, 0.5], scale=1.5)
+    res2 = smooth_curve(moved, dijkstra_curve(moved, ctrl), **params)
+    assert [p.verts for p in res2.curve] == [p.verts for p in res.curve]
+    assert res2.curve.length == pytest.approx(1.5 * res.curve.length, rel=1e-9)
+
+
+def test_straighten_is_validated():
+    mesh = grid_mesh(9)
+    with pytest.raises(ValueError, match="straighten"):
+        smooth_curve(mesh, [10, 70], straighten="funnel")
