@@ -13,7 +13,19 @@ the same step in the same run, ``DiffGeo._kernels = False``):
                   corrected normals, Voronoi areas, curvature tensor and principal frame, derivative tensor
                   (compiled numba loops, meshlines._kernels; compilation cached on disk)
     curvature     the part of it that libigl also computes (normals + tensor + principal curvatures)
+    kernel + face geom.  the same with the Mesh's face normals, areas and corner angles recomputed (the
+                  kernel reads them from the Mesh, which caches them, so "kernel" does not time them)
   libigl          igl.principal_curvature(V, F, radius=2) on the same mesh, same run (quadric fitting)
+  C++ Rusinkiewicz (single-threaded)
+                  benchmarks/reference/rusinkiewicz.cpp: the same quantities as "kernel" with the same
+                  definitions (corrected normals, Voronoi areas, curvature tensor and principal frame,
+                  derivative tensor), single-threaded C++17, compiled here with g++ -O2 (cached in the temp
+                  directory) and timed inside the program (steady_clock, I/O excluded), whole computation
+                  from V and F; ratios are ours/C++. "without face geom." drops its face normal/area/angle
+                  pass, for the like-for-like ratio with "kernel"; the run also checks that its k1, k2
+                  agree with ours. Full size only: also -O3 -march=native, with and without
+                  -ffp-contract=off (numba compiles for the host CPU and does not contract a*b+c into FMAs).
+                  Without a C++ compiler the row says so.
   creases / ridges_valleys / demarcating / contours (smooth, mesh)
                   each method with the kernel already cached on the mesh
   all view-indep. kernel + creases + ridges_valleys + demarcating from a fresh DiffGeo
@@ -26,13 +38,14 @@ Peak memory: a new process runs "mesh + all" once and reports its maximum reside
 are not seen by tracemalloc, so the traced peak undercounts the compiled path), plus the tracemalloc peak of
 one cold run of "all view-indep." in this process and this process's maximum RSS at the end.
 
-Run:  python benchmarks/bench_lines.py [--quick] [--repeats N] [--no-reference] [--compile]
+Run:  python benchmarks/bench_lines.py [--quick] [--repeats N] [--no-reference] [--compile] [--no-cpp]
 """
 
 from __future__ import annotations
 
 import argparse
 import gc
+import importlib.util
 import json
 import os
 import resource
@@ -55,6 +68,11 @@ from meshlines.methods.lines_demarcating import demarcating_curves
 from meshlines.methods.lines_ridges import ridges_valleys
 
 R_MAJOR, R_MINOR = 2.0, 0.7
+CPP_LABEL = "C++ Rusinkiewicz (single-threaded)"
+# compiler flags of the C++ reference rows (after -std=c++17); --quick runs the first only
+CPP_VARIANTS = (("-O2",), ("-O3", "-march=native"), ("-O3", "-march=native", "-ffp-contract=off"))
+# per-face geometry that Mesh caches (cached_property) and the kernel reads
+FACE_GEOMETRY = ("_face_cross", "face_areas", "face_normals", "corner_angles")
 
 
 def tube_radius(u, v):
@@ -145,6 +163,13 @@ def kernel(mesh):
     return geo
 
 
+def kernel_with_face_geometry(mesh):
+    """:func:`kernel` plus the face normals, areas and corner angles it reads from the mesh (recomputed)."""
+    for name in FACE_GEOMETRY:
+        mesh.__dict__.pop(name, None)
+    return kernel(mesh)
+
+
 def curvature_only(mesh):
     cold(mesh)
     geo = DiffGeo(mesh)
@@ -198,12 +223,66 @@ print(json.dumps([t2 - t1, t1 - t0, b.peak_rss_mib()]))
     return t_work, rss
 
 
+def load_cpp_reference():
+    """The helper module ``reference/cpp_rusinkiewicz.py`` (by path: benchmarks/ is not a package)."""
+    path = Path(__file__).resolve().parent / "reference" / "cpp_rusinkiewicz.py"
+    spec = importlib.util.spec_from_file_location("_cpp_rusinkiewicz", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def cpp_rows(V, F, geo, t_kernel, t_kernel_fg, repeats, variants):
+    """Rows of the C++ reference (see the module docstring); never raises for a missing or failing compiler.
+
+    ``geo``: our DiffGeo of the same mesh (for the agreement check); ``t_kernel``, ``t_kernel_fg``: the
+    "kernel" and "kernel + face geom." medians the ratios refer to.
+    """
+    nan = float("nan")
+    try:
+        cpp = load_cpp_reference()
+    except OSError as e:
+        return [(CPP_LABEL, nan, f"reference/cpp_rusinkiewicz.py not found ({e}); skipped")]
+    compiler = cpp.find_compiler()
+    if compiler is None:
+        return [(CPP_LABEL, nan, "no C++ compiler found ($CXX, g++, c++, clang++ not on PATH); skipped")]
+    k1, k2 = geo.principal.k1, geo.principal.k2
+    rows = []
+    for i, flags in enumerate(variants):
+        cmd = f"{Path(compiler).name} {' '.join((*cpp.BASE_FLAGS, *flags))}"
+        name = CPP_LABEL if i == 0 else f"  C++ {' '.join(flags)}"
+        try:
+            exe = cpp.build(flags, compiler=compiler)
+            info, res = cpp.run(exe, V, F, repeats=repeats, results=i == 0)
+        except Exception as e:  # a failing reference (compiler, program) must not fail the benchmark
+            msg = str(e).strip().splitlines()
+            rows.append((name, nan, f"{cmd}: failed ({type(e).__name__}: {msg[0] if msg else ''})"))
+            continue
+        t_cpp = info["median"]
+        t_inner = statistics.median(t - f for t, f in zip(info["times"], info["phases"]["face_geometry"]))
+        note = f"{cmd}; (kernel + face geom.)/C++ = {t_kernel_fg / t_cpp:.2f}"
+        if res is not None:
+            scale = max(float(np.abs(k1).max()), float(np.abs(k2).max()))
+            dk = max(float(np.abs(res["k1"] - k1).max()), float(np.abs(res["k2"] - k2).max()))
+            note += f"; |k1, k2 - ours| <= {dk / scale:.1e} max|k|"
+        rows.append((name, t_cpp, note))
+        rows.append(
+            (
+                "    without face geom." if i == 0 else "      without face geom.",
+                t_inner,
+                f"kernel/C++ = {t_kernel / t_inner:.2f} (same quantities as the kernel row)",
+            )
+        )
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a ~65k-face mesh (two subdivisions), one repeat")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--no-reference", action="store_true", help="skip the numpy-reference rows")
     ap.add_argument("--compile", action="store_true", help="also time a process with an empty numba cache")
+    ap.add_argument("--no-cpp", action="store_true", help="skip the C++ reference rows")
     args = ap.parse_args()
     levels = 2 if args.quick else 4
     repeats = 1 if args.quick else args.repeats
@@ -220,12 +299,16 @@ def main():
         rows.append(("  checks, ref.", t_chk, "the manifold checks by sorting rows / connected components"))
 
     t_kernel, geo = median_time(lambda: kernel(mesh), repeats)
+    t_kernel_fg, _ = median_time(lambda: kernel_with_face_geometry(mesh), repeats)
     t_curv, _ = median_time(lambda: curvature_only(mesh), repeats)
     if ref:
         with reference():
             t_kernel_ref, _ = median_time(lambda: kernel(mesh), repeats)
             t_curv_ref, _ = median_time(lambda: curvature_only(mesh), repeats)
     rows.append(("kernel", t_kernel, "normals, areas, curvature, derivative tensor (compiled)"))
+    rows.append(
+        ("  kernel + face geom.", t_kernel_fg, "the same with face normals, areas, angles recomputed")
+    )
     if ref:
         rows.append(
             ("kernel, ref.", t_kernel_ref, f"numpy reference; compiled/ref. = {t_kernel / t_kernel_ref:.2f}")
@@ -244,6 +327,9 @@ def main():
     except ImportError:
         t_igl = None
         rows.append(("libigl", float("nan"), "not installed"))
+    if not args.no_cpp:
+        variants = CPP_VARIANTS[:1] if args.quick else CPP_VARIANTS
+        rows += cpp_rows(V, F, geo, t_kernel, t_kernel_fg, repeats, variants)
 
     cold(mesh)
     geo = DiffGeo.of(mesh)
@@ -292,13 +378,14 @@ def main():
     maxrss = peak_rss_mib()
 
     rv = results["ridges_valleys"]
+    width = max(18, *(len(name) for name, _, _ in rows))
     lines = [
         f"bumpy torus: {mesh.n_vertices:,} vertices, {mesh.n_faces:,} faces (built in {t_build:.2f} s); "
         f"median of {repeats} run(s)",
-        f"{'step':<18} {'seconds':>9}  notes",
-        "-" * 96,
-        *(f"{name:<18} {t:>9.3f}  {note}" for name, t, note in rows),
-        "-" * 96,
+        f"{'step':<{width}} {'seconds':>9}  notes",
+        "-" * (width + 78),
+        *(f"{name:<{width}} {t:>9.3f}  {note}" for name, t, note in rows),
+        "-" * (width + 78),
         f"peak RSS of a process running mesh + all: {rss_fresh:,.0f} MiB"
         + (f" (numpy reference kernels: {rss_fresh_ref:,.0f} MiB)" if ref else "")
         + f"; peak traced memory (all view-indep., cold; numpy buffers only): {peak / 2**20:,.0f} MiB; "
