@@ -12,7 +12,7 @@ run, unless ``--no-reference``.
             per-mesh caches filled) and warm (second run on the same solver) [< 0.5 s after precomputation]
   geodesic  t = 0 on a long Dijkstra path (~100k faces), large allowable region (rings = 60), next to
             potpourri3d's EdgeFlipGeodesicSolver on the same path in the same run [<= 3x its time, length
-            within 0.5 %]; also with straighten="sleeve" (strip shortest paths, Python reference)
+            within 0.5 %]; also with straighten="sleeve" (strip shortest paths with vertex releases)
   compile   the numba engine: first call in a fresh process with an empty cache (compilation), with the
             cache filled (loading), and a warm call (full runs only)
 
@@ -177,9 +177,11 @@ def bench_geodesic(n_grid, iterations, engines):
                 f"length {100 * (res.curve.length - L) / L:+.3f} %"
             )
         rows.append((f"geodesic {engine} ({len(curve)} pts, {mesh.n_faces} faces)", loop, note))
-    # the same workload with the strip shortest-path acceleration (runs in the Python reference)
+    # the same workload with the strip shortest-path acceleration (its sweeps run in the Python reference)
+    _, first, _ = timed_smooth(mesh, curve, "compiled", straighten="sleeve", **params)
     loop, call, res = timed_smooth(mesh, curve, "compiled", straighten="sleeve", **params)
-    note = f"call {call:.3f} s; {res.iterations} it, {res.reason}, L={res.curve.length:.5f}"
+    note = f"call {call:.3f} s (first in the process {first:.3f} s: loads its compiled kernel)"
+    note += f"; {res.iterations} it, {res.reason}, L={res.curve.length:.5f}"
     if L is not None:
         note += (
             f"; vs edge-flip: loop {loop / t_ref:.2f}x, call {call / t_ref:.2f}x its time, "

@@ -1,6 +1,7 @@
 """Compile and cache the numba kernels once: ``python -m meshlines._warmup`` (``make install`` runs it).
 
-The compiled kernels (curvature kernel, line extraction, the smoothing engine, apparent ridges) are compiled
+The compiled kernels (curvature kernel, line extraction, the smoothing engine and its strip straightening,
+apparent ridges) are compiled
 on first use and cached on disk. Doing that once after installing keeps the first real call, and worker
 processes of a study that would otherwise all compile at the same time, from paying for it (about half a
 minute in total on a 2-core machine).
@@ -25,6 +26,7 @@ def warm_up():
     solver = CurveSmoother(m)
     for closed, picks in ((False, [0, 40, 100]), (True, [0, 40, 100])):
         solver.smooth(dijkstra_curve(m, picks, closed=closed), t=0.1, iterations=5)
+    solver.smooth(dijkstra_curve(m, [0, 100]), t=0.0, iterations=2, straighten="sleeve")
     t = torus(24, 12)
     geo = DiffGeo.of(t)
     geo.principal, geo.derivative_tensor, geo.dominant_derivative  # noqa: B018

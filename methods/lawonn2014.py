@@ -73,9 +73,13 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     (a 191-point Dijkstra path on a 99k-face saddle: +6.8 % in length after it stalls, +1.1 % after 20,000
     iterations), and it stays on vertices of positive curvature (+1.0 % on an icosphere). With
     ``"sleeve"`` both end on potpourri3d's edge-flip geodesic (equal length to 1e-6) in one or two
-    iterations. The runs are judged by the same safeguard as single moves, so the invariants hold; the
-    passes run in the Python reference (``CurveSmoother`` falls back to it for this option). At t > 0 only
-    the points with κ⁰ = 0 take part.
+    iterations. Where the strip's shortest path wraps round a vertex whose angle on the other side is
+    below π, the compiled :func:`meshlines._kernels_sleeve.geodesic_run` moves the strip to that side and
+    repeats, so one pass crosses all the vertex layers between the curve and the geodesic (the Python
+    single-strip passes, ``_Run._sleeve_engine = "python"``, reach the same limit one layer per pass). The
+    runs are judged by the same safeguard as single moves (and fall back to the single strip when the
+    released path fails a check), so the invariants hold. The sweeps of this option run in the Python
+    reference (``CurveSmoother`` hands the run to it). At t > 0 only the points with κ⁰ = 0 take part.
 
 The monotonicity safeguard of spec §2.10 accepts a move only if the local sum Σ|κ| over the moved point and
 its neighbours does not grow by more than ``safeguard_tol`` (relative, default 0.05) of that local sum; the
@@ -293,6 +297,7 @@ class CurveSmoother:
         self.mesh = mesh
         self._radius_cache = {}
         self._tables = None
+        self._sleeve_tables = None
         self._reported = [0]
 
     # "compiled": the numba engine of ``_lawonn2014_sweep`` (bit-identical results); "reference": the original
@@ -451,6 +456,42 @@ class CurveSmoother:
         return self._tables
 
     # ------------------------------------------------------------------------------------------------
+    def _geodesic_run(self, a, edges, owner, b, T):
+        """:func:`meshlines._kernels_sleeve.geodesic_run` for a run of ``straighten="sleeve"``: (surface point
+        per portal, owner per portal), or None where the compiled path declines (not a strip, degenerate)."""
+        from meshlines import _kernels_sleeve as ks
+
+        m = self.mesh
+        if self._sleeve_tables is None:
+            E = np.asarray(m.edges, dtype=np.int64)
+            self._sleeve_tables = (
+                np.ascontiguousarray(m.V, dtype=np.float64),
+                np.ascontiguousarray(m.F, dtype=np.int64),
+                np.ascontiguousarray(m.edge_faces, dtype=np.int64),
+                np.ascontiguousarray(m.corner_angles, dtype=np.float64),
+                ks.vertex_angle_sums(m),
+                np.ascontiguousarray(m.is_boundary_vertex, dtype=np.bool_),
+                np.ascontiguousarray(E[:, 0] * m.n_vertices + E[:, 1]),
+            )
+        anchors = np.zeros((2, 4))
+        for row, p in enumerate((a, b)):
+            if p.kind == VERTEX:
+                anchors[row] = (0, p.verts[0], -1, 0.0)
+            elif p.kind == EDGE:
+                anchors[row] = (1, p.verts[0], p.verts[1], p.s)
+            else:
+                return None
+        P0 = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+        o0 = np.asarray(owner, dtype=np.int64)
+        status, _, own, ck, ca, cb, cs, _ = ks.geodesic_run(*self._sleeve_tables, anchors, P0, o0, T, 100_000)
+        if status != ks.OK:
+            return None
+        crossing = [
+            SurfacePoint.vertex(int(x)) if k == 0 else SurfacePoint.edge(int(x), int(y), float(s))
+            for k, x, y, s in zip(ck.tolist(), ca.tolist(), cb.tolist(), cs.tolist())
+        ]
+        return crossing, own.tolist()
+
     def _fill_radius_cache(self, points, rings):
         """Compute the allowable radii of all ``points`` not yet cached in one compiled breadth-first pass
         (the same values as :meth:`allowable_radius`, which then finds them in the cache)."""
@@ -524,6 +565,10 @@ def smooth_curve(mesh, curve, **params):
 # ====================================================================================================
 class _Run:
     """State of one smoothing run (kept separate from the reusable solver)."""
+
+    # straighten="sleeve": "compiled" tries the compiled shortest path with vertex releases first; "python"
+    # only the single-strip passes of meshlines.sleeve (slower, the same limit; tested against each other)
+    _sleeve_engine = "compiled"
 
     def __init__(self, solver, curve, params):
         self.solver = solver
@@ -816,6 +861,7 @@ class _Run:
         """
         m = self.mesh
         first_cp = self.pts[0]
+        self._sleeve_pass = getattr(self, "_sleeve_pass", -1) + 1
 
         def portals_of(k):
             cp = self.pts[k]
@@ -827,10 +873,17 @@ class _Run:
                 return None
             v = cp.sp.verts[0]
             _, sides = self.get_neighbor_sets_vertex(k)
-            sides = [s for s in sides if s[1]]
-            if not sides:
+            if not (sides[0][1] or sides[1][1]):
                 return None
-            _, side = min(sides, key=lambda s: s[0])
+            if min(sides[0][0], sides[1][0]) < math.pi - _EPS_THETA:
+                # a bend: the side with the smaller angle, which a split would cross
+                side = min((s for s in sides if s[1]), key=lambda s: s[0])[1]
+            else:
+                # locally shortest at v (both sides >= π, a saddle vertex): all such points of the pass
+                # offer the same side (left on even passes, right on odd ones), so that a stretch of them
+                # gives one wide strip instead of one crossing over the curve at every vertex
+                pick = sides[self._sleeve_pass % 2]
+                side = pick[1] if pick[1] else sides[1 - self._sleeve_pass % 2][1]
             return [(v, w) for w, _ in side]
 
         forced = False
@@ -871,55 +924,77 @@ class _Run:
             if ia < 0 or (ib > n - 1 and not self.closed) or len(edges) < 2:
                 continue
             A, B = pts[ia], pts[ib % n]
-            crossing = strip_shortest_path(m, A.sp, edges, B.sp)
-            if crossing is None:
-                continue
-            res = []  # (surface point, owners)
-            for sp, k in zip(crossing, owner):
-                if res and res[-1][0] == sp:
-                    if k not in res[-1][1]:
-                        res[-1][1].append(k)
-                else:
-                    res.append((sp, [k]))
-            dropped_a = [k for k in res[0][1]] if res and res[0][0] == A.sp else []
-            dropped_b = [k for k in res[-1][1]] if res and res[-1][0] == B.sp else []
-            res = [r for r in res if r[0] != A.sp and r[0] != B.sp]
-            if any(sp.kind == VERTEX and self.boundary_vertex(sp.verts[0]) for sp, _ in res):
-                continue
-            seq = [A.sp] + [sp for sp, _ in res] + [B.sp]
-            if any(u == w or not (point_faces(m, u) & point_faces(m, w)) for u, w in zip(seq, seq[1:])):
-                continue
-            new = []
-            for sp, ks in res:
-                keep = pts[ks[0]].copy()
-                self._merge_into(keep, [pts[k] for k in ks[1:]])
-                keep.sp = sp
-                new.append(keep)
-            if not all(self.in_region(c, c.sp) for c in new):
-                continue
-            kept = {k for _, ks in res for k in ks}
-            A2, B2 = A.copy(), B.copy()
-            self._merge_into(A2, [pts[k] for k in dropped_a if k not in kept])
-            self._merge_into(B2, [pts[k] for k in dropped_b if k not in kept and k not in dropped_a])
-            if ib % n == ia:  # a loop with one anchor: it is both ends of the run
-                self._merge_into(A2, [pts[k] for k in dropped_b if k not in kept and k not in dropped_a])
-                B2 = A2
-            before = self._range_abs(ia, ib)
-            trial = pts[:ia] + [A2] + new + ([B2] + pts[ib + 1 :] if ib < n else [])
-            if ib >= n:
-                trial[0] = B2
-            self.pts = trial
-            after = self._range_abs(ia, ia + len(new) + 1)
-            if self.accept(before, after):
-                self.stats["moves"] += len(new)
-                i = ia + len(new) + 1
-                continue
-            self.pts = pts
+            for crossing, own in self._run_candidates(A.sp, edges, owner, B.sp):
+                if self._try_run(ia, ib, A, B, crossing, own):
+                    i = ia + self._last_run_len + 1
+                    break
         if self.closed:
             # back to the original start where that point still exists
             k = next((k for k, cp in enumerate(self.pts) if cp is first_cp), None)
             if k:
                 self.pts = self.pts[k:] + self.pts[:k]
+
+    def _run_candidates(self, a, edges, owner, b):
+        """Replacement paths for a run, best first: the compiled shortest path with vertex releases
+        (:func:`meshlines._kernels_sleeve.geodesic_run`, unless ``_sleeve_engine == "python"``), then the
+        shortest path through the run's own strip (:func:`meshlines.sleeve.strip_shortest_path`)."""
+        if self._sleeve_engine == "compiled":
+            T = np.array([cp.T for cp in self.pts])
+            out = self.solver._geodesic_run(a, edges, owner, b, T)
+            if out is not None:
+                yield out
+        crossing = strip_shortest_path(self.mesh, a, edges, b)
+        if crossing is not None:
+            yield crossing, owner
+
+    def _try_run(self, ia, ib, A, B, crossing, owner):
+        """Replace the run between anchors ia and ib by ``crossing`` (one surface point per portal, with the
+        curve point owning each portal) if the checks of :meth:`straighten_pass` pass."""
+        m = self.mesh
+        pts = self.pts
+        n = len(pts)
+        res = []  # (surface point, owners)
+        for sp, k in zip(crossing, owner):
+            if res and res[-1][0] == sp:
+                if k not in res[-1][1]:
+                    res[-1][1].append(k)
+            else:
+                res.append((sp, [k]))
+        dropped_a = [k for k in res[0][1]] if res and res[0][0] == A.sp else []
+        dropped_b = [k for k in res[-1][1]] if res and res[-1][0] == B.sp else []
+        res = [r for r in res if r[0] != A.sp and r[0] != B.sp]
+        if any(sp.kind == VERTEX and self.boundary_vertex(sp.verts[0]) for sp, _ in res):
+            return False
+        seq = [A.sp] + [sp for sp, _ in res] + [B.sp]
+        if any(u == w or not (point_faces(m, u) & point_faces(m, w)) for u, w in zip(seq, seq[1:])):
+            return False
+        new = []
+        for sp, ks in res:
+            keep = pts[ks[0]].copy()
+            self._merge_into(keep, [pts[k] for k in ks[1:]])
+            keep.sp = sp
+            new.append(keep)
+        if not all(self.in_region(c, c.sp) for c in new):
+            return False
+        kept = {k for _, ks in res for k in ks}
+        A2, B2 = A.copy(), B.copy()
+        self._merge_into(A2, [pts[k] for k in dropped_a if k not in kept])
+        self._merge_into(B2, [pts[k] for k in dropped_b if k not in kept and k not in dropped_a])
+        if ib % n == ia:  # a loop with one anchor: it is both ends of the run
+            self._merge_into(A2, [pts[k] for k in dropped_b if k not in kept and k not in dropped_a])
+            B2 = A2
+        before = self._range_abs(ia, ib)
+        trial = pts[:ia] + [A2] + new + ([B2] + pts[ib + 1 :] if ib < n else [])
+        if ib >= n:
+            trial[0] = B2
+        self.pts = trial
+        after = self._range_abs(ia, ia + len(new) + 1)
+        if self.accept(before, after):
+            self.stats["moves"] += len(new)
+            self._last_run_len = len(new)
+            return True
+        self.pts = pts
+        return False
 
     def sweep(self):
         """One relocation pass over all curve points, in the configured ``order``."""

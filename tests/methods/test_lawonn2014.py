@@ -624,3 +624,28 @@ def test_straighten_is_validated():
     mesh = grid_mesh(9)
     with pytest.raises(ValueError, match="straighten"):
         smooth_curve(mesh, [10, 70], straighten="funnel")
+
+
+@pytest.mark.parametrize("case", ["saddle", "sphere", "torus"])
+def test_sleeve_compiled_releases_agree_with_the_python_passes(case, monkeypatch):
+    """The compiled shortest path with vertex releases and the pure-Python single-strip passes reach the same
+    curve (the same limit; on the torus an equally long meridian)."""
+    from meshlines.methods import lawonn2014
+
+    if case == "saddle":
+        n = 41
+        mesh = grid_mesh(n, height=lambda x, y: 0.3 * (x * x - y * y))
+        curve = dijkstra_curve(mesh, [4 * n + 2, 20 * n + 37])
+    elif case == "sphere":
+        mesh = icosphere(3)
+        curve = dijkstra_curve(mesh, [0, 300])
+    else:
+        mesh = torus(n_major=40, n_minor=16)
+        curve = dijkstra_curve(mesh, [0, 2 * 16 + 5, 10], closed=True)
+    params = dict(t=0.0, tau=0.0, iterations=30, rings=40, step="desired", straighten="sleeve")
+    fast = smooth_curve(mesh, curve, **params)
+    monkeypatch.setattr(lawonn2014._Run, "_sleeve_engine", "python")
+    slow = smooth_curve(mesh, curve, **params)
+    assert fast.curve.length == pytest.approx(slow.curve.length, rel=1e-9)
+    if case != "torus":  # the tube's meridians are a family of equally short loops: compare lengths only
+        assert hausdorff(fast.curve.positions, slow.curve.positions) < 1e-6 * mesh.mean_edge_length
