@@ -11,7 +11,7 @@ from meshlines.initial_curves import curve_on_mesh as check_curve
 from meshlines.mesh import require_manifold as check_mesh
 from meshlines.surface_curve import CurveError, SurfaceCurve
 
-from ._result import BaselineResult
+from ._result import BaselineResult, LazyInfo
 from ._trace import chain_kinds, clean_points
 
 __all__ = ["check_mesh", "check_curve", "check_weight", "finish", "resample_polyline", "distance_tol"]
@@ -57,13 +57,19 @@ def resample_polyline(P, spacing, *, closed):
     return X, s
 
 
-def finish(mesh, initial, chain, *, params, info, seconds, closed, tol=None):
+def _hausdorff(initial, curve, tol):
+    from meshlines.metrics import hausdorff_distance
+
+    return float(hausdorff_distance(initial, curve, tol=tol))
+
+
+def finish(mesh, initial, chain, *, params, info, seconds, closed, tol=None, distance=None):
     """Clean ``chain``, put back the exact end points of an open curve, validate, and build the result.
 
     ``info["distance"]`` is the Hausdorff distance to the initial curve, sampled with ``tol`` (default
-    :func:`distance_tol`)."""
-    from meshlines.metrics import hausdorff_distance
-
+    :func:`distance_tol`). It is computed on first access (``info`` is a :class:`LazyInfo`), so callers that
+    never read it do not pay for it; ``distance`` passes a value the caller has already computed for this
+    very chain and ``tol``."""
     chain = list(chain)
     if not closed:
         chain[0] = initial.points[0]
@@ -78,7 +84,9 @@ def finish(mesh, initial, chain, *, params, info, seconds, closed, tol=None):
     info["n_points"] = len(curve)
     info.update({f"n_{k}_points": v for k, v in chain_kinds(curve.points).items()})
     tol = distance_tol(mesh) if tol is None else tol
-    info["distance"] = float(hausdorff_distance(initial, curve, tol=tol))
+    if distance is not None:
+        info["distance"] = float(distance)
+    info = LazyInfo(info, lazy={"distance": lambda: _hausdorff(initial, curve, tol)})
     info["length"] = curve.length
     info["initial_length"] = initial.length
     return BaselineResult(

@@ -15,11 +15,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from meshlines.surface_curve import SurfacePoint
+from meshlines.surface_curve import FACE, SurfacePoint
 
 from ._deps import import_aabb
 
-__all__ = ["SurfaceProjector", "closest_points_on_triangles", "surface_point_from_barycentric", "barycentric"]
+__all__ = [
+    "SurfaceProjector",
+    "closest_points_on_triangles",
+    "surface_point_from_barycentric",
+    "surface_points_from_barycentric",
+    "barycentric",
+    "barycentric_rows",
+]
 
 SNAP = 1e-9
 
@@ -35,6 +42,68 @@ def barycentric(p, A, B, C):
     v = (d11 * d20 - d01 * d21) / den
     w = (d00 * d21 - d01 * d20) / den
     return np.array([1.0 - v - w, v, w])
+
+
+def barycentric_rows(P, A, B, C):
+    """:func:`barycentric` for each row: ``(k, 3)`` coordinates of ``P[i]`` in the triangle ``A[i], B[i],
+    C[i]`` (all ``(k, 3)``).
+
+    The dot products are stacked ``(1, 3) @ (3, 1)`` matrix products, which numpy evaluates with the same
+    kernel as the 1-D ``@`` of :func:`barycentric`, so the values are the same to the last bit (tested)."""
+    P, A, B, C = (np.asarray(X, dtype=float).reshape(-1, 3) for X in (P, A, B, C))
+    v0, v1, v2 = B - A, C - A, P - A
+
+    def dot(a, b):
+        return np.matmul(a[:, None, :], b[:, :, None])[:, 0, 0]
+
+    d00, d01, d11 = dot(v0, v0), dot(v0, v1), dot(v1, v1)
+    d20, d21 = dot(v2, v0), dot(v2, v1)
+    den = d00 * d11 - d01 * d01
+    ok = den > 0
+    with np.errstate(divide="ignore", invalid="ignore"):  # rows with den <= 0 are overwritten
+        v = (d11 * d20 - d01 * d21) / den
+        w = (d00 * d21 - d01 * d20) / den
+        out = np.c_[1.0 - v - w, v, w]
+    out[~ok] = (1.0, 0.0, 0.0)
+    return out
+
+
+def surface_points_from_barycentric(F, faces, bary, *, snap=SNAP):
+    """:func:`surface_point_from_barycentric` for many points: faces ``(k,)``, barycentrics ``(k, 3)``.
+
+    The snapping and normalisation are vectorised with the same floating-point operations, so the points
+    are equal to those of the scalar function (tested); the rare rows it handles recursively (and invalid
+    input) are passed to it."""
+    F = np.asarray(F)
+    faces = np.asarray(faces, dtype=np.int64)
+    bary = np.asarray(bary, dtype=float).reshape(-1, 3)
+    w = np.clip(bary, 0.0, None)
+    w[w < snap] = 0.0
+    tot = w.sum(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = w / tot[:, None]
+    nz = w > 0
+    wf = w.copy()
+    wf[:, 2] = 1.0 - w[:, 0] - w[:, 1]  # the weights of a face point
+    # the checks of SurfacePoint.face_point, for all rows at once (rows that fail go through it and raise)
+    with np.errstate(invalid="ignore"):
+        valid = np.isfinite(wf).all(axis=1) & (wf.min(axis=1) >= 0) & (np.abs(wf.sum(axis=1) - 1) <= 1e-9)
+    out = []
+    rows = zip(F[faces].tolist(), faces.tolist(), w.tolist(), wf.tolist(), nz.tolist(), valid.tolist())
+    for i, (t, f, wi, wfi, nzi, ok) in enumerate(rows):
+        c = nzi[0] + nzi[1] + nzi[2]
+        if tot[i] <= 0:
+            out.append(SurfacePoint.vertex(t[0]))
+        elif c == 3 and ok:  # what SurfacePoint.face_point builds, without its per-point checks
+            out.append(SurfacePoint(FACE, tuple(t), tuple(wfi), f))
+        elif c == 2:
+            a, b = [k for k in range(3) if nzi[k]]
+            out.append(SurfacePoint.edge(t[a], t[b], wi[b]))
+        elif c == 1:
+            out.append(SurfacePoint.vertex(t[nzi.index(True)]))
+        else:  # the third weight rounded below 0 (its recursion), or invalid input: the scalar version
+            out.append(surface_point_from_barycentric(F, f, bary[i], snap=snap))
+    return out
 
 
 def surface_point_from_barycentric(F, f, bary, *, snap=SNAP):

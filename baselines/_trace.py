@@ -53,6 +53,19 @@ def _mean_normal(mesh, p, q):
     return n / nn if nn > 0 else None
 
 
+def _cross(a, b):
+    """``np.cross`` of two 3-vectors (the same products and differences, without its overhead)."""
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
+def _row_dots(X, y):
+    """``[x @ y for x in X]`` as floats: stacked ``(1, 3) @ (3, 1)`` products, which numpy evaluates with
+    the kernel of the 1-D ``@`` (the same values to the last bit), in one call."""
+    return np.matmul(X[:, None, :], y[:, None])[:, 0, 0].tolist()
+
+
 def _walk(mesh, sp, P, sq, Q, normal):
     """Plane walk from ``sp`` (at P) to ``sq`` (at Q): the crossings strictly between them, or None."""
     V, F = mesh.V, mesh.F
@@ -63,7 +76,7 @@ def _walk(mesh, sp, P, sq, Q, normal):
     n = normal if normal is not None else _mean_normal(mesh, sp, sq)
     if n is None:
         return None
-    pn = np.cross(d, n)
+    pn = _cross(d, n)
     pl = float(np.linalg.norm(pn))
     if pl <= 1e-12 * np.sqrt(dd):
         return None
@@ -77,8 +90,8 @@ def _walk(mesh, sp, P, sq, Q, normal):
             return out
         best, best_prog = None, prog + 1e-12
         for f in point_faces(mesh, cur):
-            tri = [int(x) for x in F[f]]
-            s = [(V[v] - P) @ pn for v in tri]
+            tri = F[f].tolist()
+            s = _row_dots(V[tri] - P, pn)
             cands = []
             for k in range(3):
                 if abs(s[k]) <= eps:

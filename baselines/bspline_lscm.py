@@ -26,11 +26,12 @@ which this module implements step by step:
    Gauss–Legendre per knot span. Open curves interpolate their end points: c_0 = q_1 and c_{m−1} = q_M are
    eliminated from the normal equations. The default m is round(M / 4), at least 4.
 5. **Map back.** The spline is sampled with a uv step of at most ¼ of the mean uv edge length; each sample is
-   located in the uv mesh (CGAL AABB tree over the uv triangles); consecutive samples are joined by the exact
-   straight walk across the uv triangulation (:mod:`meshlines.baselines._trace` with the +z normal), which
-   gives the crossings of the uv polyline with the uv mesh edges as edge (or vertex) points. Since the uv map
-   is affine on each triangle, these are surface points of the 3D mesh with the same edge parameters, and the
-   adjacency invariant carries over. **Samples outside the uv domain are clamped** to the closest point of the
+   located in the uv mesh (closest point on the uv triangles, found by the uniform-grid point location of
+   :mod:`meshlines.baselines._planar`); consecutive samples are joined by the exact straight walk across the
+   uv triangulation (:mod:`meshlines.baselines._trace` with the +z normal), which gives the crossings of the
+   uv polyline with the uv mesh edges as edge (or vertex) points. Since the uv map is affine on each
+   triangle, these are surface points of the 3D mesh with the same edge parameters, and the adjacency
+   invariant carries over. **Samples outside the uv domain are clamped** to the closest point of the
    patch boundary; ``info["n_clamped"]`` counts them.
 6. **Matched mode** (``match_distance=d*``): one scalar, a common factor s on both weights (``match_knob=
    "scale"``, default: α = s·a·M, β = s·b·M) or on β alone (``"beta"``), is tuned on log10 s so that the
@@ -60,7 +61,7 @@ from meshlines.surface_curve import EDGE, VERTEX, SurfacePoint
 
 from ._common import check_curve, check_mesh, check_weight, distance_tol, finish
 from ._deps import import_igl, import_nlopt
-from ._project import SurfaceProjector
+from ._planar import PlanarLocator
 from ._trace import trace_points
 
 __all__ = ["BSplineLSCMFitter", "fit_bspline_lscm", "BSplineLSCM"]
@@ -80,14 +81,19 @@ class _Patch:
 
     def __init__(self, mesh, faces, rings, whole, filled):
         self.faces = np.asarray(faces, dtype=np.int64)  # patch face -> input face
-        Fsub = mesh.F[self.faces]
-        self.verts, Fp = np.unique(Fsub, return_inverse=True)  # patch vertex -> input vertex
-        Fp = Fp.reshape(-1, 3)
+        # patch vertex -> input vertex; the whole mesh with every vertex used: identities (np.unique would
+        # give the same, at the cost of a sort)
+        self.identity = whole and bool(mesh.is_referenced.all())
+        if self.identity:
+            self.verts = np.arange(mesh.n_vertices)
+        else:
+            self.verts, Fp = np.unique(mesh.F[self.faces], return_inverse=True)
+            Fp = Fp.reshape(-1, 3)
         self.vinv = -np.ones(mesh.n_vertices, dtype=np.int64)
         self.vinv[self.verts] = np.arange(self.verts.size)
         self.finv = -np.ones(mesh.n_faces, dtype=np.int64)
         self.finv[self.faces] = np.arange(self.faces.size)
-        if whole and self.verts.size == mesh.n_vertices:  # all vertices used: the maps are identities
+        if self.identity:
             self.mesh = mesh
         else:
             self.mesh = Mesh(mesh.V[self.verts], Fp, allow_degenerate=True, name="patch")
@@ -97,6 +103,8 @@ class _Patch:
 
     # input mesh <-> patch surface points
     def to_patch(self, p):
+        if self.identity:
+            return p
         if p.kind == VERTEX:
             return SurfacePoint.vertex(self.vinv[p.verts[0]])
         if p.kind == EDGE:
@@ -104,6 +112,8 @@ class _Patch:
         return SurfacePoint.face_point(self.finv[p.face], [self.vinv[v] for v in p.verts], p.weights)
 
     def to_mesh(self, p):
+        if self.identity:
+            return p
         if p.kind == VERTEX:
             return SurfacePoint.vertex(self.verts[p.verts[0]])
         if p.kind == EDGE:
@@ -377,8 +387,8 @@ def _parameters(q, closed, kind):
 class BSplineLSCMFitter:
     """Reusable B-spline/LSCM baseline for one mesh (convention 8).
 
-    The disk patch, its LSCM parameterisation and the AABB tree over the uv triangles are computed once per
-    patch and cached, so fitting many curves or weights in one region pays for them once.
+    The disk patch, its LSCM parameterisation and the point-location grid over the uv triangles are computed
+    once per patch and cached, so fitting many curves or weights in one region pays for them once.
 
     Parameters
     ----------
@@ -412,7 +422,7 @@ class BSplineLSCMFitter:
 
     # ------------------------------------------------------------------------------------------------
     def patch_for(self, curve, *, rings=2):
-        """The cached disk patch (with ``uv``, ``uv_mesh`` and ``uv_projector``) for ``curve``."""
+        """The cached disk patch (with ``uv``, ``uv_mesh`` and ``uv_locator``) for ``curve``."""
         m = self.mesh
         whole = is_disk(m)
         seeds = sorted({v for p in curve.points for v in p.verts})
@@ -427,10 +437,10 @@ class BSplineLSCMFitter:
         patch.b = np.array([i0, i1], dtype=np.int64)
         patch.bc = np.array([[0.0, 0.0], [d, 0.0]])
         patch.uv = lscm_uv(pm.V, pm.F, patch.b, patch.bc)
-        X = np.c_[patch.uv, np.zeros(len(patch.uv))]
-        # the patch is manifold (checked when it was cut out); its uv image needs no second check
-        patch.uv_mesh = Mesh(X, pm.F, allow_degenerate=True, allow_nonmanifold=True, name="uv")
-        patch.uv_projector = SurfaceProjector(X, pm.F)
+        patch.uv_mesh = _uv_mesh(pm, patch.uv)
+        patch.uv_locator = PlanarLocator(
+            patch.uv, pm.F, boundary_vertices=np.flatnonzero(pm.is_boundary_vertex)
+        )
         sa = _signed_areas(patch.uv, pm.F)
         major = 1.0 if np.sum(sa > 0) >= np.sum(sa < 0) else -1.0
         patch.n_flipped = int(np.sum(sa * major <= 0))
@@ -480,10 +490,11 @@ class BSplineLSCMFitter:
         -------
         BaselineResult
             ``info`` holds ``M``, ``m``, ``a``, ``b``, ``alpha``, ``beta`` (the weights finally used),
-            ``distance`` (Hausdorff distance to the initial curve), ``n_samples``, ``n_clamped``,
-            ``patch_faces``, ``patch_rings``, ``whole_mesh``, ``patch_filled``, ``uv_flipped``, ``trace``
-            (walk statistics), ``setup_seconds``; in matched mode also ``target``, ``rel_error``, ``scale``,
-            ``iterations`` (fits evaluated), ``match_stages`` (fits per stage) and ``converged``.
+            ``distance`` (Hausdorff distance to the initial curve; outside matched mode it is computed on
+            first access), ``n_samples``, ``n_clamped``, ``patch_faces``, ``patch_rings``, ``whole_mesh``,
+            ``patch_filled``, ``uv_flipped``, ``trace`` (walk statistics), ``setup_seconds``; in matched
+            mode also ``target``, ``rel_error``, ``scale``, ``iterations`` (fits evaluated),
+            ``match_stages`` (fits per stage) and ``converged``.
         """
         tic = time.perf_counter()
         mesh = self.mesh
@@ -565,7 +576,7 @@ class BSplineLSCMFitter:
                 wa, wb = weights(x)
                 chain, extra = run(wa * M, wb * M)
                 res = finish(mesh, curve, chain, params=params, info={}, seconds=0.0, closed=closed, tol=tol)
-                d = res.info["distance"]
+                d = res.info["distance"]  # computed here (info is lazy)
                 memo[x] = (d, chain, extra)
             return memo[x][0]
 
@@ -591,6 +602,7 @@ class BSplineLSCMFitter:
             seconds=time.perf_counter() - tic,
             closed=closed,
             tol=tol,
+            distance=d,  # the same chain and tol as in dist(best): the same Hausdorff distance
         )
 
     # ------------------------------------------------------------------------------------------------
@@ -602,16 +614,18 @@ class BSplineLSCMFitter:
         us = np.linspace(0.0, 1.0, n_s, endpoint=not closed)
         S = system.evaluate(C, us)
         X = np.c_[S, np.zeros(n_s)]
-        pts, pos = patch.uv_projector.locate(X)
+        pts, pos = patch.uv_locator.locate(X)
         n_clamped = int(np.sum(np.linalg.norm(pos - X, axis=1) > 1e-9 * max(h_uv, 1e-300)))
         if not closed:
             pts[0], pts[-1] = ppts[0], ppts[-1]
             pos[0] = ppts[0].position(patch.uv_mesh.V)
             pos[-1] = ppts[-1].position(patch.uv_mesh.V)
         chain, stats = trace_points(
-            patch.uv_mesh, pts, pos, closed=closed, normal=(0.0, 0.0, 1.0), locate=patch.uv_projector.locate
+            patch.uv_mesh, pts, pos, closed=closed, normal=(0.0, 0.0, 1.0), locate=patch.uv_locator.locate
         )
-        return [patch.to_mesh(p) for p in chain], n_s, n_clamped, stats
+        if not patch.identity:
+            chain = [patch.to_mesh(p) for p in chain]
+        return chain, n_s, n_clamped, stats
 
 
 def _match_log_weight(dist, target, rtol, maxeval):
@@ -683,6 +697,23 @@ def _uv_of(patch, p):
     return w @ patch.uv[list(p.verts)]
 
 
+# topology caches of a Mesh (functools.cached_property values in its __dict__) that depend on F alone
+_TOPOLOGY = ("_edge_data", "_halfedge_twin", "_vertex_face_csr", "is_referenced", "is_boundary_edge")
+
+
+def _uv_mesh(pm, uv):
+    """The uv image of the patch mesh ``pm`` as a Mesh in the plane z = 0.
+
+    The patch is manifold (checked when it was cut out), so its uv image needs no second check, and it has
+    the same faces: the topology ``pm`` has already derived is handed over instead of being recomputed."""
+    X = np.c_[uv, np.zeros(len(uv))]
+    m = Mesh(X, pm.F, allow_degenerate=True, allow_nonmanifold=True, name="uv")
+    for name in _TOPOLOGY:
+        if name in pm.__dict__ and name not in m.__dict__:
+            m.__dict__[name] = pm.__dict__[name]
+    return m
+
+
 def _signed_areas(uv, F):
     a, b, c = uv[F[:, 0]], uv[F[:, 1]], uv[F[:, 2]]
     return 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
@@ -747,4 +778,4 @@ class BSplineLSCM(_SolverEntry):
         match_rtol=0.01,
         match_maxeval=60,
     )
-    requirements = ("igl", "CGAL", "nlopt")
+    requirements = ("igl", "nlopt")

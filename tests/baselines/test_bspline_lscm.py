@@ -183,6 +183,120 @@ def test_matched_mode_reports_an_unreachable_target():
 
 
 # ----------------------------------------------------------------------------------------------------
+# the Hausdorff distance is computed on first access
+
+
+@pytest.fixture
+def hausdorff_calls(monkeypatch):
+    import meshlines.metrics as metrics
+
+    calls = []
+    real = metrics.hausdorff_distance
+
+    def counting(*args, **kwargs):
+        calls.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(metrics, "hausdorff_distance", counting)
+    return calls
+
+
+def test_distance_is_computed_on_first_access(hausdorff_calls):
+    mesh, k = height_field()
+    c = dijkstra_curve(mesh, [3 * k + 2, 12 * k + 20, 21 * k + 5])
+    res = BSplineLSCMFitter(mesh).fit(c)
+    assert hausdorff_calls == [] and "distance" in res.info
+    d = res.info["distance"]
+    assert len(hausdorff_calls) == 1
+    assert d == float(hausdorff_distance(c, res.curve, tol=mesh.mean_edge_length / 50.0))  # (not counted)
+    assert res.info["distance"] == d and dict(res.info)["distance"] == d and len(hausdorff_calls) == 1
+
+
+def test_matched_mode_reports_the_distance_it_matched(hausdorff_calls):
+    mesh, k = height_field()
+    c = dijkstra_curve(mesh, [3 * k + 2, 12 * k + 20, 21 * k + 5])
+    res = BSplineLSCMFitter(mesh).fit(c, match_distance=0.12)
+    n = len(hausdorff_calls)
+    assert n == res.info["iterations"]  # one per fit, none for the final result
+    h = mesh.mean_edge_length
+    tol = max(min(h / 50.0, 0.12 / 100.0), h / 200.0)
+    assert res.info["distance"] == float(hausdorff_distance(c, res.curve, tol=tol))  # (not counted)
+    assert len(hausdorff_calls) == n
+    assert res.info["rel_error"] == abs(res.info["distance"] / 0.12 - 1.0)
+
+
+# ----------------------------------------------------------------------------------------------------
+# the grid point location gives the results of the CGAL AABB tree it replaced
+
+
+def l_shaped_mesh(n=30):
+    V, F = grid(n, 1.0 / n)
+    c = V[F].mean(axis=1)
+    keep = ~((c[:, 0] > 0.5) & (c[:, 1] > 0.5))
+    used = np.unique(F[keep])
+    inv = -np.ones(len(V), dtype=np.int64)
+    inv[used] = np.arange(len(used))
+    mesh = Mesh(V[used], inv[F[keep]])
+    near = [
+        int(np.argmin(np.linalg.norm(mesh.V[:, :2] - p, axis=1)))
+        for p in ([0.9, 0.3], [0.45, 0.45], [0.3, 0.9])
+    ]
+    return mesh, dijkstra_curve(mesh, near)
+
+
+@pytest.mark.parametrize(
+    "problem, params",
+    [("height_field", {}), ("height_field", {"b": 1e-4}), ("l_shape", {"b": 1e-3}), ("l_shape", {"b": 1e2})],
+)
+def test_fit_equals_the_aabb_tree_version(problem, params):
+    if problem == "l_shape":  # the chord across the missing quarter leaves the domain: clamped samples
+        mesh, c = l_shaped_mesh()
+    else:
+        mesh, k = height_field()
+        c = dijkstra_curve(mesh, [3 * k + 2, 12 * k + 20, 21 * k + 5])
+    res = BSplineLSCMFitter(mesh).fit(c, **params)
+    old = BSplineLSCMFitter(mesh)
+    patch, _ = old.patch_for(c)
+    patch.uv_locator = SurfaceProjector(patch.uv_mesh.V, patch.uv_mesh.F)
+    ref = old.fit(c, **params)
+    assert (res.info["n_clamped"] > 0) == (problem == "l_shape")
+    assert res.info["n_clamped"] == ref.info["n_clamped"]
+    P, Q = res.curve.points, ref.curve.points
+    assert [(p.kind, p.verts, p.face) for p in P] == [(q.kind, q.verts, q.face) for q in Q]
+    if problem == "l_shape":  # clamped samples: the closest boundary points agree to rounding
+        np.testing.assert_allclose(res.curve.positions, ref.curve.positions, rtol=0, atol=1e-13)
+    else:  # samples inside the domain: the very same points
+        assert P == Q
+
+
+# ----------------------------------------------------------------------------------------------------
+# the uv mesh shares the patch's topology
+
+
+@pytest.mark.parametrize("surface", ["height_field", "sphere"])
+def test_uv_mesh_has_the_topology_of_a_fresh_mesh(surface):
+    if surface == "sphere":
+        mesh = icosphere(3)
+        c = dijkstra_curve(mesh, [0, 5, 9])
+    else:
+        mesh, k = height_field()
+        c = dijkstra_curve(mesh, [3 * k + 2, 12 * k + 20, 21 * k + 5])
+    fitter = BSplineLSCMFitter(mesh)
+    fitter.fit(c)
+    patch, _ = fitter.patch_for(c)
+    uvm = patch.uv_mesh
+    fresh = Mesh(np.c_[patch.uv, np.zeros(len(patch.uv))], patch.mesh.F, allow_degenerate=True)
+    np.testing.assert_array_equal(uvm.V, fresh.V)
+    np.testing.assert_array_equal(uvm.F, fresh.F)
+    for name in ("edges", "face_edges", "edge_faces", "is_boundary_edge", "is_referenced", "_halfedge_twin"):
+        np.testing.assert_array_equal(getattr(uvm, name), getattr(fresh, name))
+    for v in range(uvm.n_vertices):
+        assert sorted(uvm.vertex_faces(v).tolist()) == sorted(fresh.vertex_faces(v).tolist())
+    assert uvm.mean_edge_length == fresh.mean_edge_length
+    assert uvm.boundary_loops == fresh.boundary_loops
+
+
+# ----------------------------------------------------------------------------------------------------
 # closed meshes: patch extraction
 
 

@@ -8,7 +8,7 @@ import pytest
 from meshlines import Mesh, SurfaceCurve, SurfacePoint
 from meshlines.baselines._common import resample_polyline
 from meshlines.baselines._project import SurfaceProjector, closest_points_on_triangles
-from meshlines.baselines._trace import clean_points, trace_points
+from meshlines.baselines._trace import _cross, _row_dots, clean_points, trace_points
 from meshlines.geometry import total_geodesic_curvature
 from meshlines.surface_curve import point_faces
 from meshlines.testing import grid
@@ -126,3 +126,13 @@ def test_resample_polyline_spacing_and_ends(closed):
     if not closed:
         np.testing.assert_array_equal(X[-1], P[-1])
         assert len(X) == 15  # length 7 in steps of 0.5
+
+
+def test_walk_helpers_equal_numpy_to_the_last_bit():
+    rng = np.random.default_rng(11)
+    for _ in range(2000):
+        a = rng.normal(size=3) * 10.0 ** rng.integers(-6, 6)
+        b = rng.normal(size=3)
+        X = rng.normal(size=(3, 3)) * 10.0 ** rng.integers(-6, 6)
+        np.testing.assert_array_equal(_cross(a, b), np.cross(a, b))
+        assert _row_dots(X, a) == [float(X[k] @ a) for k in range(3)]
