@@ -39,6 +39,7 @@ are not seen by tracemalloc, so the traced peak undercounts the compiled path), 
 one cold run of "all view-indep." in this process and this process's maximum RSS at the end.
 
 Run:  python benchmarks/bench_lines.py [--quick] [--repeats N] [--no-reference] [--compile] [--no-cpp]
+      python benchmarks/bench_lines.py --real   (kernel vs libigl vs C++ on Loop-subdivided fandisk, bunny)
 """
 
 from __future__ import annotations
@@ -276,6 +277,50 @@ def cpp_rows(V, F, geo, t_kernel, t_kernel_fg, repeats, variants):
     return rows
 
 
+def shared_meshes_dir():
+    """``MESHLINES_SHARED_MESHES`` or ``<repo>/../shared/meshes``; None when absent."""
+    env = os.environ.get("MESHLINES_SHARED_MESHES")
+    p = Path(env) if env else Path(__file__).resolve().parents[1].parent / "shared" / "meshes"
+    return p if p.is_dir() else None
+
+
+def real_mesh_rows(repeats, names=("fandisk.off", "bunny.off"), target_faces=700_000):
+    """Kernel vs libigl vs the C++ reference on Loop-subdivided real meshes (``igl.loop`` until at least
+    ``target_faces`` faces); one row per mesh and tool. Meshes absent from the shared folder are reported."""
+    from meshlines.io import read_mesh
+
+    folder = shared_meshes_dir()
+    if folder is None:
+        return [("real meshes", float("nan"), "../shared/meshes not found (set MESHLINES_SHARED_MESHES)")]
+    import igl
+
+    rows = []
+    for name in names:
+        path = folder / name
+        if not path.exists():
+            rows.append((name, float("nan"), "not in the shared folder"))
+            continue
+        V, F = read_mesh(path)
+        V, F = np.asarray(V, np.float64), np.asarray(F, np.int64)
+        k = 0
+        while F.shape[0] < target_faces:
+            V, F = igl.loop(V, F, 1)
+            k += 1
+        mesh = Mesh(V, F)
+        kernel(mesh)  # compiled kernels loaded outside the timing
+        t_kernel, geo = median_time(lambda mesh=mesh: kernel(mesh), repeats)
+        t_fg, _ = median_time(lambda mesh=mesh: kernel_with_face_geometry(mesh), repeats)
+        t_curv, _ = median_time(lambda mesh=mesh: curvature_only(mesh), repeats)
+        t_igl, _ = median_time(lambda V=V, F=F: igl.principal_curvature(V, F, radius=2), repeats)
+        label = f"{name} x{k} Loop ({mesh.n_faces:,} faces)"
+        rows.append((label, t_kernel, "kernel (normals, areas, curvature, derivative tensor)"))
+        rows.append(
+            ("  libigl", t_igl, f"principal_curvature(radius=2); curvature/libigl = {t_curv / t_igl:.2f}")
+        )
+        rows += cpp_rows(V, F, geo, t_kernel, t_fg, repeats, CPP_VARIANTS[:2])
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a ~65k-face mesh (two subdivisions), one repeat")
@@ -283,7 +328,17 @@ def main():
     ap.add_argument("--no-reference", action="store_true", help="skip the numpy-reference rows")
     ap.add_argument("--compile", action="store_true", help="also time a process with an empty numba cache")
     ap.add_argument("--no-cpp", action="store_true", help="skip the C++ reference rows")
+    ap.add_argument(
+        "--real",
+        action="store_true",
+        help="only the kernel vs libigl vs C++ rows on Loop-subdivided fandisk and bunny (../shared/meshes)",
+    )
     args = ap.parse_args()
+    if args.real:
+        rows = real_mesh_rows(1 if args.quick else args.repeats)
+        width = max(18, *(len(name) for name, _, _ in rows))
+        print("\n".join(f"{name:<{width}} {t:>9.3f}  {note}" for name, t, note in rows))  # noqa: T201
+        return
     levels = 2 if args.quick else 4
     repeats = 1 if args.quick else args.repeats
 
