@@ -16,7 +16,7 @@ from meshlines.cli import (
     register_subcommand,
 )
 
-_OPTIONS = ("desired", "tau_mode", "step", "region", "order")
+_OPTIONS = ("desired", "tau_mode", "step", "region", "order", "straighten")
 
 
 def _add_arguments(p):

@@ -391,3 +391,23 @@ def test_console_script_runs(how, grid_off):
     r = subprocess.run(cmd + ["info", str(path) + ".missing"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2
     _assert_one_line_error(r.stderr, "no such file")
+
+
+def test_smooth_straighten_option(sphere_off, capsys):
+    """``meshlines smooth --straighten sleeve`` reaches the same curve as the Python API and is shorter at
+    t = 0 than the plain method; an unknown value is named in the error."""
+    from meshlines.methods import smooth_curve
+
+    path, V, F = sphere_off
+    base = ["smooth", str(path), "--vertices", "0,100", "-t", "0", "--tau", "0", "-k", "6", "--json"]
+    assert cli.main(base + ["--straighten", "sleeve"]) == 0
+    fast = json.loads(capsys.readouterr().out)
+    assert cli.main(base) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert fast["params"]["straighten"] == "sleeve" and plain["params"]["straighten"] == "none"
+    m = Mesh(V, F)
+    ref = smooth_curve(m, dijkstra_curve(m, [0, 100]), t=0.0, tau=0.0, rings=6, straighten="sleeve")
+    assert fast["length_after"] == pytest.approx(ref.curve.length, rel=1e-12)
+    assert fast["length_after"] < plain["length_after"]
+    assert cli.main(base + ["--straighten", "funnel"]) != 0
+    assert "straighten" in capsys.readouterr().err
