@@ -12,8 +12,8 @@ numbers do not depend on the executor; only the submitting process writes to the
     dies (a crash, the out-of-memory killer) only fails the trial it was running.
 ``DaskExecutor``
     Submits the trials to a ``distributed`` scheduler (``tcp://host:8786``) or to a ``LocalCluster`` of worker
-    processes on the loopback interface that it starts and stops. With a timeout, each trial runs in a child
-    interpreter of the Dask worker that is killed when it overruns.
+    processes on the loopback interface that it starts and stops. With a timeout, the trials run in a
+    persistent child interpreter of each Dask worker, which is killed (and replaced) when a trial overruns.
 """
 
 from __future__ import annotations
@@ -22,9 +22,13 @@ import multiprocessing as mp
 import multiprocessing.connection as mpc
 import os
 import pickle
+import select
 import signal
+import struct
 import subprocess
 import sys
+import tempfile
+import threading
 import time
 import uuid
 from collections import deque
@@ -228,27 +232,111 @@ class ProcessExecutor:
                     w.kill()
 
 
-def _execute_in_subprocess(spec, timeout):
-    """Run one trial in a child interpreter, killed after ``timeout`` seconds (for Dask workers, which are
-    daemonic and cannot start multiprocessing children)."""
-    started = time.monotonic()
-    try:
-        proc = subprocess.run(
-            [sys.executable, "-m", "meshlines.studies._subprocess_trial"],
-            input=pickle.dumps(spec),
+class _TrialChild:
+    """A persistent child interpreter (``meshlines.studies._subprocess_trial --loop``) that runs trials sent
+    over a pipe; killed and forgotten when a trial overruns its timeout or the child dies.
+
+    Dask workers are daemonic and cannot start multiprocessing children, and starting a new interpreter per
+    trial costs about 0.4 s of imports (the whole 750-trial Table 1 study took 298 s on a 2-worker local
+    cluster that way, against 6.5 s with the process pool). One child per worker thread serves trial after
+    trial instead.
+    """
+
+    def __init__(self):
+        self.err = tempfile.TemporaryFile()
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "meshlines.studies._subprocess_trial", "--loop"],
+            stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            timeout=timeout,
-            check=False,
+            stderr=self.err,  # a file, not a pipe: a chatty trial cannot block on a full pipe
         )
-    except subprocess.TimeoutExpired:
-        return _timeout_record(timeout, time.monotonic() - started)
-    if proc.returncode != 0 or not proc.stdout:
-        tail = proc.stderr.decode("utf-8", "replace").strip().splitlines()[-1:] or [""]
-        rec = _died_record(proc.returncode, time.monotonic() - started)
-        rec["error"] = f"{rec['error']}: {tail[0]}"
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def kill(self):
+        if self.proc.poll() is None:
+            self.proc.kill()
+        self.proc.wait()
+        for f in (self.proc.stdin, self.proc.stdout):
+            try:
+                f.close()
+            except OSError:
+                pass
+        self.err.close()
+
+    def _stderr_tail(self):
+        try:
+            self.err.seek(0)
+            lines = self.err.read().decode("utf-8", "replace").strip().splitlines()
+        except (OSError, ValueError):
+            return ""
+        return lines[-1] if lines else ""
+
+    def run(self, spec, timeout):
+        """The record of one trial; raises ``TimeoutError`` or ``ChildProcessError`` (the child is then dead)."""
+        header = _FRAME
+        started = time.monotonic()
+        payload = pickle.dumps(spec)
+        try:
+            self.proc.stdin.write(header.pack(len(payload)) + payload)
+            self.proc.stdin.flush()
+        except (BrokenPipeError, OSError) as e:
+            raise ChildProcessError(self._died(started)) from e
+        fd = self.proc.stdout
+        data = b""
+        need = header.size
+        length = None
+        while True:
+            left = timeout - (time.monotonic() - started)
+            if left <= 0:
+                self.kill()
+                raise TimeoutError(time.monotonic() - started)
+            ready, _, _ = select.select([fd], [], [], left)
+            if not ready:
+                continue
+            chunk = os.read(fd.fileno(), max(need - len(data), 1))
+            if not chunk:
+                raise ChildProcessError(self._died(started))
+            data += chunk
+            if length is None and len(data) >= header.size:
+                length = header.unpack(data[: header.size])[0]
+                data = data[header.size :]
+                need = length
+            if length is not None and len(data) >= length:
+                return pickle.loads(data[:length])
+
+    def _died(self, started):
+        try:
+            self.proc.wait(5)
+        except subprocess.TimeoutExpired:
+            pass
+        rec = _died_record(self.proc.returncode, time.monotonic() - started)
+        tail = self._stderr_tail()
+        rec["error"] = f"{rec['error']}: {tail}"
+        self.kill()
         return rec
-    return pickle.loads(proc.stdout)
+
+
+_children = threading.local()  # one child per worker thread
+_FRAME = struct.Struct("<Q")  # the length header of studies/_subprocess_trial.py --loop
+
+
+def _execute_in_subprocess(spec, timeout):
+    """Run one trial in this worker thread's persistent child interpreter, killed (and replaced at the next
+    trial) after ``timeout`` seconds (for Dask workers, which are daemonic and cannot start multiprocessing
+    children)."""
+    child = getattr(_children, "child", None)
+    if child is None or not child.alive():
+        child = _children.child = _TrialChild()
+    try:
+        return child.run(spec, timeout)
+    except TimeoutError as e:
+        _children.child = None
+        return _timeout_record(timeout, e.args[0])
+    except ChildProcessError as e:
+        _children.child = None
+        return e.args[0]
 
 
 def _import_distributed():

@@ -22,6 +22,9 @@ ALLOWED = {
         "reads the trial spec that studies/executors.py pipes into this child interpreter it started itself "
         "(the Dask timeout path); no file or network data reaches it"
     ),
+    ("studies/_subprocess_trial.py", "pickle.loads"): (
+        "the same specs, framed by a length, when the child serves trial after trial (--loop)"
+    ),
     ("studies/executors.py", "pickle.loads"): (
         "reads the outcome record printed by that child interpreter (studies/_subprocess_trial.py), over a "
         "pipe between two processes of the same run"

@@ -104,3 +104,55 @@ def test_dask_scheduler_address_with_a_timeout(tmp_path):
     a = {k: [v[c] for c in cols] for k, v in _table(tmp_path / "a.sqlite").items() if v["status"] == "ok"}
     b = {k: [v[c] for c in cols] for k, v in _table(tmp_path / "b.sqlite").items()}
     assert a == b and len(a) == 1
+
+
+@register
+class _ExitsOnDask(Entry):
+    name = "studies-test-dask-exits"
+    role = "test"
+    description = "test entry: ends its process with exit status 3"
+    defaults = {}
+
+    def run(self, mesh, curve, **params):
+        import os
+
+        os._exit(3)
+
+
+def test_dask_timeout_children_serve_many_trials_and_survive_a_crash(tmp_path):
+    """With a timeout every Dask worker keeps one child interpreter for trial after trial (the trials of a
+    worker share a process id); a trial that kills its child fails alone, with the exit status named, and
+    the next trial gets a new child."""
+    study = dict(
+        STUDY,
+        repetitions=3,
+        methods=["lawonn2014[iterations=3]", "studies-test-dask-exits", "lawonn2014[t=0.5,iterations=3]"],
+    )
+    s = run_study(
+        study,
+        store=tmp_path / "c.sqlite",
+        executor=DaskExecutor(n_workers=1),
+        timeout=60,
+        progress=False,
+    )
+    assert s.counts == {"ok": 12, "failed": 6, "timeout": 0, "skipped": 0}
+    rows = load_results(tmp_path / "c.sqlite")
+    crashed = [r for r in rows if r["method_name"] == "studies-test-dask-exits"]
+    assert all(r["status"] == "failed" and "exited with status 3" in r["error"] for r in crashed)
+    from meshlines.studies import ResultsStore
+
+    with ResultsStore(tmp_path / "c.sqlite") as st:
+        pids = [r["pid"] for r in st.trial_rows() if r["status"] == "ok"]
+    # one worker, six crashes: at most seven children, far fewer than the twelve trials that ran
+    assert len(pids) == 12 and len(set(pids)) <= 7
+    # the numbers equal the serial run's
+    run_study(
+        dict(study, methods=["lawonn2014[iterations=3]", "lawonn2014[t=0.5,iterations=3]"]),
+        store=tmp_path / "d.sqlite",
+        executor="serial",
+        progress=False,
+    )
+    cols = [m for m in study["metrics"] if m not in TIMING_METRICS] + ["status"]
+    a = {k: [v[c] for c in cols] for k, v in _table(tmp_path / "c.sqlite").items() if v["status"] == "ok"}
+    b = {k: [v[c] for c in cols] for k, v in _table(tmp_path / "d.sqlite").items()}
+    assert a == b
