@@ -73,7 +73,7 @@ CPP_LABEL = "C++ Rusinkiewicz (single-threaded)"
 # compiler flags of the C++ reference rows (after -std=c++17); --quick runs the first only
 CPP_VARIANTS = (("-O2",), ("-O3", "-march=native"), ("-O3", "-march=native", "-ffp-contract=off"))
 # per-face geometry that Mesh caches (cached_property) and the kernel reads
-FACE_GEOMETRY = ("_face_cross", "face_areas", "face_normals", "corner_angles")
+FACE_GEOMETRY = ("_face_geometry", "_face_cross", "face_areas", "face_normals", "corner_angles")
 
 
 def tube_radius(u, v):

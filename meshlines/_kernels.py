@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit
 
 __all__ = [
+    "face_geometry",
     "vertex_normals",
     "tangent_frames",
     "voronoi_areas",
@@ -39,6 +40,44 @@ __all__ = [
 
 _EPS = 1e-300
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
+
+
+@njit(**_JIT)
+def face_geometry(V, F):
+    """Per face: the cross product (p1 - p0) × (p2 - p0), the area, the unit normal (zero for a zero cross
+    product), and per corner |u × w| and u·w of its two edge vectors, as ``Mesh._face_cross``,
+    ``face_areas``, ``face_normals`` and ``corner_angles`` compute them with numpy (``np.cross``'s products,
+    norms summed ``(p0 + p1) + p2``, the corner dot products ``(x + z) + y``). The corner angle is
+    ``np.arctan2`` of the last two, taken by the caller: numpy's vectorised arctan2 and libm's atan2 can
+    differ in the last bit."""
+    m = F.shape[0]
+    C = np.empty((m, 3))
+    area = np.empty(m)
+    N = np.empty((m, 3))
+    ang = np.empty((m, 3))  # |u × w| per corner; the caller takes np.arctan2(ang, dot)
+    dot = np.empty((m, 3))
+    for f in range(m):
+        i0, i1, i2 = F[f, 0], F[f, 1], F[f, 2]
+        a0, a1, a2 = V[i1, 0] - V[i0, 0], V[i1, 1] - V[i0, 1], V[i1, 2] - V[i0, 2]
+        b0, b1, b2 = V[i2, 0] - V[i0, 0], V[i2, 1] - V[i0, 1], V[i2, 2] - V[i0, 2]
+        c0 = a1 * b2 - a2 * b1
+        c1 = a2 * b0 - a0 * b2
+        c2 = a0 * b1 - a1 * b0
+        C[f, 0], C[f, 1], C[f, 2] = c0, c1, c2
+        nrm = math.sqrt((c0 * c0 + c1 * c1) + c2 * c2)
+        area[f] = 0.5 * nrm
+        if nrm > 0:
+            N[f, 0], N[f, 1], N[f, 2] = c0 / nrm, c1 / nrm, c2 / nrm
+        else:
+            N[f, 0], N[f, 1], N[f, 2] = 0.0, 0.0, 0.0
+        for k in range(3):
+            p, q, r = F[f, k], F[f, (k + 1) % 3], F[f, (k + 2) % 3]
+            ux, uy, uz = V[q, 0] - V[p, 0], V[q, 1] - V[p, 1], V[q, 2] - V[p, 2]
+            wx, wy, wz = V[r, 0] - V[p, 0], V[r, 1] - V[p, 1], V[r, 2] - V[p, 2]
+            cx, cy, cz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+            ang[f, k] = math.sqrt(cx * cx + cy * cy + cz * cz)
+            dot[f, k] = (ux * wx + uz * wz) + uy * wy
+    return C, area, N, ang, dot
 
 
 @njit(**_JIT)

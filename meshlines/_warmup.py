@@ -28,6 +28,9 @@ def warm_up():
         solver.smooth(dijkstra_curve(m, picks, closed=closed), t=0.1, iterations=5)
     solver.smooth(dijkstra_curve(m, [0, 100]), t=0.0, iterations=2, straighten="sleeve")
     t = torus(24, 12)
+    from meshlines import _kernels
+
+    _kernels.face_geometry(t.V.astype(float), t.F.astype("int64"))  # what large meshes use
     geo = DiffGeo.of(t)
     geo.principal, geo.derivative_tensor, geo.dominant_derivative  # noqa: B018
     for name in available(role="lines"):

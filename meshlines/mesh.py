@@ -19,6 +19,9 @@ from ._validation import MeshError, check_mesh_arrays
 
 __all__ = ["Mesh", "OneRing", "require_manifold"]
 
+# meshes with at least this many faces get their face geometry from the compiled pass (meshlines._kernels)
+_COMPILED_FACE_GEOMETRY = 100_000
+
 
 @dataclass(frozen=True)
 class OneRing:
@@ -553,17 +556,37 @@ class Mesh:
         return float(self.edge_lengths.mean())
 
     @cached_property
+    def _face_geometry(self):
+        """Cross products, areas, normals and corner angles in one compiled pass for large meshes (the same
+        numbers as the numpy code below, ``tests/kernel/test_mesh.py``), None for small ones, where importing
+        numba would cost more than it saves."""
+        if self.n_faces < _COMPILED_FACE_GEOMETRY:
+            return None
+        from . import _kernels
+
+        V = np.ascontiguousarray(self._V, dtype=np.float64)
+        F = np.ascontiguousarray(self._F, dtype=np.int64)
+        C, area, N, s, c = _kernels.face_geometry(V, F)
+        return C, area, N, np.arctan2(s, c)
+
+    @cached_property
     def _face_cross(self):
+        if self._face_geometry is not None:
+            return self._face_geometry[0]
         V, F = self._V, self._F
         return np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
 
     @cached_property
     def face_areas(self):
+        if self._face_geometry is not None:
+            return _readonly(self._face_geometry[1])
         return _readonly(0.5 * np.linalg.norm(self._face_cross, axis=1))
 
     @cached_property
     def face_normals(self):
         """(m, 3) unit face normals (zero for degenerate faces)."""
+        if self._face_geometry is not None:
+            return _readonly(self._face_geometry[2])
         c = self._face_cross
         nrm = np.linalg.norm(c, axis=1, keepdims=True)
         return _readonly(np.divide(c, nrm, out=np.zeros_like(c), where=nrm > 0))
@@ -571,6 +594,8 @@ class Mesh:
     @cached_property
     def corner_angles(self):
         """(m, 3) interior angle of face ``f`` at corner ``k`` (at vertex ``F[f, k]``), via atan2."""
+        if self._face_geometry is not None:
+            return _readonly(self._face_geometry[3])
         V, F = self._V, self._F
         X, Y, Z = (np.ascontiguousarray(V[:, j])[F] for j in range(3))  # (m, 3) coordinates of the corners
         out = np.empty(F.shape, dtype=np.float64)

@@ -588,3 +588,27 @@ def test_stl_soups_weld_into_closed_manifolds(shared_meshes, fname):
     vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6
     ext = np.ptp(V, axis=0)
     assert abs(vol) > 1e-3 * np.prod(ext)
+
+
+def test_compiled_face_geometry_equals_numpy(monkeypatch):
+    """Large meshes take their face cross products, areas, normals and corner angles from one compiled pass:
+    bit for bit the numpy code's numbers (also for a zero-area face, whose normal is zero)."""
+    import meshlines.mesh as mesh_module
+    from meshlines.testing import torus
+
+    rng = np.random.default_rng(4)
+    t = torus(40, 20)
+    V = t.V + rng.normal(scale=1e-2, size=t.V.shape)
+    F = t.F.copy()
+    V[F[0, 2]] = V[F[0, 1]]  # two corners at one point: an exactly zero cross product
+    monkeypatch.setattr(mesh_module, "_COMPILED_FACE_GEOMETRY", 10**12)
+    a = Mesh(V, F, allow_degenerate=True)
+    ref = (a._face_cross, a.face_areas, a.face_normals, a.corner_angles)
+    assert a._face_geometry is None
+    monkeypatch.setattr(mesh_module, "_COMPILED_FACE_GEOMETRY", 1)
+    b = Mesh(V, F, allow_degenerate=True)
+    new = (b._face_cross, b.face_areas, b.face_normals, b.corner_angles)
+    assert b._face_geometry is not None
+    for x, y in zip(ref, new, strict=True):
+        np.testing.assert_array_equal(x, y)
+    assert ref[1][0] == 0.0 and np.all(new[2][0] == 0.0)
