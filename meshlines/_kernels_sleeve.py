@@ -38,16 +38,11 @@ def vertex_angle_sums(mesh):
 
 @_jit
 def _edge_id(ukey, nv, a, b):
+    """Row of the edge (a, b) in the mesh's sorted edge keys ``a·nv + b`` (a < b), or -1."""
     if a > b:
         a, b = b, a
     key = a * nv + b
-    lo, hi = 0, ukey.shape[0]
-    while lo < hi:
-        mid = (lo + hi) >> 1
-        if ukey[mid] < key:
-            lo = mid + 1
-        else:
-            hi = mid
+    lo = np.searchsorted(ukey, key)
     if lo < ukey.shape[0] and ukey[lo] == key:
         return lo
     return -1

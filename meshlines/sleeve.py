@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 
+from .geometry import unfold_point
 from .surface_curve import EDGE, SurfacePoint, point_faces
 
 __all__ = ["strip_faces", "unfold_strip", "funnel", "strip_shortest_path", "sleeve_shortest_path"]
@@ -115,7 +116,7 @@ def unfold_strip(mesh, a, edges, faces, b):
     c0 = _third(F, faces[0], u0, w0)
     coords = {u0: (0.0, 0.0), w0: (dist(u0, w0), 0.0)}
     coords[c0] = _place(coords[u0], coords[w0], dist(c0, u0), dist(c0, w0), (0.0, -1.0))
-    A = _point_2d(coords, a)
+    A = unfold_point(coords, a)
     portals = []
     for i, (u, w) in enumerate(edges):
         behind = _third(F, faces[i], u, w)
@@ -127,17 +128,8 @@ def unfold_strip(mesh, a, edges, faces, b):
             portals.append((w, W, u, U))
         ahead = _third(F, faces[i + 1], u, w)
         coords = {u: U, w: W, ahead: _place(U, W, dist(ahead, u), dist(ahead, w), O)}
-    B = _point_2d(coords, b)
+    B = unfold_point(coords, b)
     return A, B, portals
-
-
-def _point_2d(coords, p):
-    x = y = 0.0
-    for v, wt in zip(p.verts, p.weights):
-        cx, cy = coords[v]
-        x += wt * cx
-        y += wt * cy
-    return (x, y)
 
 
 def _cross(o, p, q):
