@@ -6,7 +6,9 @@ angle on the *other* side of the path is below π, going round the other side is
 repeats, all in compiled code: funnel; at every such bend replace the portals of the wedge around v (the
 spokes of v inside the strip) by the spokes of the other side, which puts the other fan of v into the strip
 (the extrinsic counterpart of the wedge flip of Sharp & Crane's edge-flip geodesics); until no bend can be
-released. The result is locally shortest within the mesh, except at bends next to the two anchors.
+released, or until three rounds in a row no longer shorten the path; the strip with the shortest path seen
+is returned. The result is locally shortest within the mesh where the releases converge, except at bends
+next to the two anchors.
 
 Each round costs one pass over the portals; a curve far from the geodesic needs as many rounds as there are
 vertex layers between the two, which in Python dominated the straightening (about 300 passes of 10 ms for a
@@ -300,6 +302,10 @@ def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, ma
     P = P0.copy()
     owner = owner0.copy()
     rounds = 0
+    stalled = 0
+    best_length = np.inf
+    bestP, best_owner = P, owner
+    finishing = False
     empty_i = np.zeros(0, np.int64)
     empty_f = np.zeros(0)
     while True:
@@ -321,7 +327,27 @@ def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, ma
         nb_ = _funnel(Ax, Ay, Bx, By, m, LV, RV, LX, RX, bend_i, bend_v, bend_x)
         if nb_ < 0:
             return DEGENERATE, P, owner, empty_i, empty_i, empty_i, empty_f, rounds
-        if rounds >= max_rounds:
+        if finishing:
+            break
+        # the strip's shortest path length decides: the state with the shortest one is returned, and three
+        # rounds in a row without a shorter one end the search (near-ties at a vertex could cycle; and a
+        # release next to another bend can lengthen the path, which is then not kept)
+        length = 0.0
+        qx, qy = Ax, Ay
+        for t in range(nb_ + 1):
+            rx_, ry_ = (bend_x[t, 0], bend_x[t, 1]) if t < nb_ else (Bx, By)
+            length += math.hypot(rx_ - qx, ry_ - qy)
+            qx, qy = rx_, ry_
+        if length < best_length * (1.0 - 1e-13):
+            best_length, bestP, best_owner = length, P, owner
+            stalled = 0
+        else:
+            stalled += 1
+        if rounds >= max_rounds or stalled >= 3:
+            if P is not bestP:  # back to the best state, for its crossings
+                P, owner = bestP, best_owner
+                finishing = True
+                continue
             break
         # release bends, from the last to the first so that earlier portal indices stay valid
         changed = False
@@ -407,6 +433,10 @@ def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, ma
             changed = True
         rounds += 1
         if not changed:
+            if P is not bestP:
+                P, owner = bestP, best_owner
+                finishing = True
+                continue
             break
     # the crossings of the last funnel; its corners are A, the bends, B
     m = P.shape[0]

@@ -79,7 +79,9 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     single-strip passes, ``_Run._sleeve_engine = "python"``, reach the same limit one layer per pass). The
     runs are judged by the same safeguard as single moves (and fall back to the single strip when the
     released path fails a check), so the invariants hold. The sweeps of this option run in the Python
-    reference (``CurveSmoother`` hands the run to it). At t > 0 only the points with κ⁰ = 0 take part.
+    reference (``CurveSmoother`` hands the run to it). At t > 0 only the points with κ⁰ = 0 take part. A
+    contractible closed loop has no geodesic to go to: the shortening contracts it until the allowable
+    region binds, and never below three points.
 
 The monotonicity safeguard of spec §2.10 accepts a move only if the local sum Σ|κ| over the moved point and
 its neighbours does not grow by more than ``safeguard_tol`` (relative, default 0.05) of that local sum; the
@@ -483,7 +485,9 @@ class CurveSmoother:
                 return None
         P0 = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
         o0 = np.asarray(owner, dtype=np.int64)
-        status, _, own, ck, ca, cb, cs, _ = ks.geodesic_run(*self._sleeve_tables, anchors, P0, o0, T, 100_000)
+        status, _, own, ck, ca, cb, cs, _ = ks.geodesic_run(
+            *self._sleeve_tables, anchors, P0, o0, T, 20 * len(P0) + 1000
+        )
         if status != ks.OK:
             return None
         crossing = [
@@ -987,6 +991,10 @@ class _Run:
         trial = pts[:ia] + [A2] + new + ([B2] + pts[ib + 1 :] if ib < n else [])
         if ib >= n:
             trial[0] = B2
+        if self.closed and len(trial) < 3:
+            return (
+                False  # a contractible loop shortened to nothing: keep it a loop (the region normally binds)
+            )
         self.pts = trial
         after = self._range_abs(ia, ia + len(new) + 1)
         if self.accept(before, after):

@@ -127,3 +127,45 @@ def test_rigid_motion_invariance():
     r2 = sleeve_shortest_path(moved, a, run, b)
     assert [sp.verts for sp, _ in r1] == [sp.verts for sp, _ in r2]
     np.testing.assert_allclose([sp.s for sp, _ in r1], [sp.s for sp, _ in r2], atol=1e-10)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_compiled_releases_never_lengthen_the_strip_path(seed):
+    """meshlines._kernels_sleeve.geodesic_run returns a path no longer than the shortest path through the
+    run's own strip (meshlines.sleeve), on runs of edge points taken from partly smoothed random curves."""
+    from meshlines.initial_curves import dijkstra_curve
+    from meshlines.methods import CurveSmoother, smooth_curve
+
+    rng = np.random.default_rng(seed)
+    checked = 0
+    for _ in range(6):
+        mesh = graph_grid(15, rng=rng, jitter=0.3, height=lambda x, y: 0.3 * np.sin(2 * x) * np.cos(3 * y))
+        interior = np.flatnonzero(~mesh.is_boundary_vertex)
+        curve = dijkstra_curve(mesh, rng.choice(interior, size=3, replace=False))
+        pts = smooth_curve(mesh, curve, t=0.0, iterations=2).curve.points
+        # the longest run of edge points between two non-edge points
+        best, i = None, 1
+        while i < len(pts) - 1:
+            j = i
+            while j < len(pts) - 1 and pts[j].kind == "edge":
+                j += 1
+            if j > i and pts[i - 1].kind != "edge" and (best is None or j - i > best[1] - best[0]):
+                best = (i, j)
+            i = j + 1
+        if best is None or best[1] - best[0] < 3:
+            continue
+        a, run, b = pts[best[0] - 1], list(pts[best[0] : best[1]]), pts[best[1]]
+        plain = strip_shortest_path(mesh, a, [p.verts for p in run], b)
+        got = CurveSmoother(mesh)._geodesic_run(
+            a, [p.verts for p in run], list(range(len(run))), b, np.ones(len(run))
+        )
+        if plain is None or got is None:
+            continue
+
+        def length(seq):
+            X = np.array([p.position(mesh.V) for p in [a, *seq, b]])
+            return float(np.linalg.norm(np.diff(X, axis=0), axis=1).sum())
+
+        assert length(got[0]) <= length(plain) * (1 + 1e-12)
+        checked += 1
+    assert checked >= 2

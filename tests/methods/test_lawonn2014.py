@@ -649,3 +649,16 @@ def test_sleeve_compiled_releases_agree_with_the_python_passes(case, monkeypatch
     assert fast.curve.length == pytest.approx(slow.curve.length, rel=1e-9)
     if case != "torus":  # the tube's meridians are a family of equally short loops: compare lengths only
         assert hausdorff(fast.curve.positions, slow.curve.positions) < 1e-6 * mesh.mean_edge_length
+
+
+def test_sleeve_straightening_keeps_a_contractible_loop_a_loop():
+    """A closed loop on a sphere has no geodesic to go to: shortening would contract it to a point. With a
+    region that does not bind, straighten="sleeve" still returns a valid closed curve (at least three
+    points) and never a longer one."""
+    for mesh, ctrl in ((icosphere(3), [63, 510, 438]), (torus(19, 13), [35, 42, 2, 18])):
+        curve = dijkstra_curve(mesh, ctrl, closed=True)
+        res = smooth_curve(
+            mesh, curve, t=0.0, tau=0.0, iterations=20, rings=22, step="desired", straighten="sleeve"
+        )
+        assert res.curve.closed and len(res.curve) >= 3
+        assert res.curve.length <= curve.length
