@@ -6,9 +6,8 @@ angle on the *other* side of the path is below π, going round the other side is
 repeats, all in compiled code: funnel; at every such bend replace the portals of the wedge around v (the
 spokes of v inside the strip) by the spokes of the other side, which puts the other fan of v into the strip
 (the extrinsic counterpart of the wedge flip of Sharp & Crane's edge-flip geodesics); until no bend can be
-released, or until three rounds in a row no longer shorten the path; the strip with the shortest path seen
-is returned. The result is locally shortest within the mesh where the releases converge, except at bends
-next to the two anchors.
+released, or until three rounds in a row no longer shorten the path (the strip with the shortest path seen
+is returned). The result is locally shortest within the mesh, except at bends next to the two anchors.
 
 Each round costs one pass over the portals; a curve far from the geodesic needs as many rounds as there are
 vertex layers between the two, which in Python dominated the straightening (about 300 passes of 10 ms for a
@@ -229,7 +228,10 @@ def _funnel(Ax, Ay, Bx, By, m, LV, RV, LX, RX, bend_i, bend_v, bend_x):
             Rv, Rx, Ry = -1, Bx, By
         left_empty = li == api or (apv >= 0 and lv_ == apv)
         right_empty = ri == api or (apv >= 0 and rv_ == apv)
-        if right_empty or _cross(apx, apy, rx, ry, Rx, Ry) >= 0:
+        # an end point that is the apex vertex itself (the strip fans round the apex) constrains nothing
+        r_at_apex = apv >= 0 and Rv == apv
+        l_at_apex = apv >= 0 and Lv == apv
+        if not r_at_apex and (right_empty or _cross(apx, apy, rx, ry, Rx, Ry) >= 0):
             if left_empty or _cross(apx, apy, lx, ly, Rx, Ry) < 0:
                 rx, ry, ri, rv_ = Rx, Ry, i, Rv
             else:
@@ -240,7 +242,7 @@ def _funnel(Ax, Ay, Bx, By, m, LV, RV, LX, RX, bend_i, bend_v, bend_x):
                 i = api + 1
                 continue
             right_empty = ri == api or (apv >= 0 and rv_ == apv)
-        if left_empty or _cross(apx, apy, lx, ly, Lx, Ly) <= 0:
+        if not l_at_apex and (left_empty or _cross(apx, apy, lx, ly, Lx, Ly) <= 0):
             if right_empty or _cross(apx, apy, rx, ry, Lx, Ly) > 0:
                 lx, ly, li, lv_ = Lx, Ly, i, Lv
             else:
@@ -329,9 +331,9 @@ def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, ma
             return DEGENERATE, P, owner, empty_i, empty_i, empty_i, empty_f, rounds
         if finishing:
             break
-        # the strip's shortest path length decides: the state with the shortest one is returned, and three
-        # rounds in a row without a shorter one end the search (near-ties at a vertex could cycle; and a
-        # release next to another bend can lengthen the path, which is then not kept)
+        # a release keeps the old path feasible (it still passes v), so the strip's shortest path never grows;
+        # as a guard against rounding (near-ties at a vertex) the state with the shortest path is returned and
+        # three rounds in a row without a shorter one end the search
         length = 0.0
         qx, qy = Ax, Ay
         for t in range(nb_ + 1):

@@ -155,8 +155,11 @@ def funnel(A, B, portals):
         # a chain whose tip is the apex itself (just restarted, or a fan around the apex vertex) is empty
         left_empty = left_i == apex_i or (apex_v is not None and left_v == apex_v)
         right_empty = right_i == apex_i or (apex_v is not None and right_v == apex_v)
+        # an end point that is the apex vertex itself (the strip fans round the apex) constrains nothing
+        r_at_apex = apex_v is not None and rv == apex_v
+        l_at_apex = apex_v is not None and lv == apex_v
         # the right chain: tighten when R is not to the right of it
-        if right_empty or _cross(apex, right, R) >= 0:
+        if not r_at_apex and (right_empty or _cross(apex, right, R) >= 0):
             if left_empty or _cross(apex, left, R) < 0:
                 right, right_i, right_v = R, i, rv
             else:
@@ -168,7 +171,7 @@ def funnel(A, B, portals):
                 continue
             right_empty = right_i == apex_i or (apex_v is not None and right_v == apex_v)
         # the left chain, symmetrically
-        if left_empty or _cross(apex, left, L) <= 0:
+        if not l_at_apex and (left_empty or _cross(apex, left, L) <= 0):
             if right_empty or _cross(apex, right, L) > 0:
                 left, left_i, left_v = L, i, lv
             else:

@@ -169,3 +169,102 @@ def test_compiled_releases_never_lengthen_the_strip_path(seed):
         assert length(got[0]) <= length(plain) * (1 + 1e-12)
         checked += 1
     assert checked >= 2
+
+
+def _brute_force_length(A, B, portals):
+    """Shortest path from A to B through the portals by Dijkstra over the visibility graph of the portal end
+    points: a straight piece between two of them is allowed when it crosses every portal in between within
+    that portal's segment. Slow (cubic), independent of the funnel."""
+    import heapq
+
+    m = len(portals)
+    nodes = (
+        [(-1, A)] + [(i, p[1]) for i, p in enumerate(portals)] + [(i, p[3]) for i, p in enumerate(portals)]
+    )
+    nodes.append((m, B))
+
+    def visible(i, p, j, q):
+        for k in range(i + 1, j):
+            L, R = portals[k][1], portals[k][3]
+            d = (q[0] - p[0], q[1] - p[1])
+            e = (R[0] - L[0], R[1] - L[1])
+            den = d[0] * e[1] - d[1] * e[0]
+            if abs(den) < 1e-15:
+                return False
+            t = ((L[0] - p[0]) * d[1] - (L[1] - p[1]) * d[0]) / den
+            lam = ((L[0] - p[0]) * e[1] - (L[1] - p[1]) * e[0]) / den
+            if not (-1e-9 <= t <= 1 + 1e-9 and -1e-9 <= lam <= 1 + 1e-9):
+                return False
+        return True
+
+    dist, heap = {0: 0.0}, [(0.0, 0)]
+    while heap:
+        d0, u = heapq.heappop(heap)
+        if d0 > dist.get(u, math.inf):
+            continue
+        iu, pu = nodes[u]
+        if iu == m:
+            return d0
+        for v, (iv, pv) in enumerate(nodes):
+            if iv > iu and visible(iu, pu, iv, pv):
+                nd = d0 + math.dist(pu, pv)
+                if nd < dist.get(v, math.inf):
+                    dist[v] = nd
+                    heapq.heappush(heap, (nd, v))
+    return math.inf
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_funnel_matches_brute_force_on_the_strips_of_real_runs(seed, monkeypatch):
+    """Every strip that straighten="sleeve" builds in a run (edge portals and the fans of vertex points, on
+    jittered grids, saddles and spheres): the funnel's path is as short as the brute-force shortest path
+    through the strip (a fan round a bend once made the funnel bend at the fan's far vertices)."""
+    from meshlines import _kernels_sleeve as ks
+    from meshlines import sleeve
+    from meshlines.initial_curves import dijkstra_curve
+    from meshlines.methods import lawonn2014, smooth_curve
+    from meshlines.testing import icosphere
+
+    strips = []
+    plain = sleeve.strip_shortest_path
+
+    def record(mesh, a, edges, b):
+        if len(edges) <= 45 and len(strips) < 40:
+            strips.append((mesh, a, list(edges), b))
+        return plain(mesh, a, edges, b)
+
+    monkeypatch.setattr(lawonn2014, "strip_shortest_path", record)
+    monkeypatch.setattr(lawonn2014._Run, "_sleeve_engine", "python")
+    rng = np.random.default_rng(seed)
+    meshes = [
+        graph_grid(13, rng=rng, jitter=0.3, height=lambda x, y: 0.3 * np.sin(2 * x) * np.cos(3 * y)),
+        graph_grid(13, height=lambda x, y: 0.3 * (x * x - y * y)),
+        icosphere(2),
+    ]
+    for mesh in meshes:
+        interior = np.flatnonzero(~mesh.is_boundary_vertex)
+        curve = dijkstra_curve(mesh, rng.choice(interior, size=3, replace=False))
+        smooth_curve(mesh, curve, t=0.0, tau=0.0, iterations=4, rings=8, step="desired", straighten="sleeve")
+    assert len(strips) >= 10
+    for mesh, a, edges, b in strips:
+        faces = strip_faces(mesh, a, edges, b)
+        if faces is None:
+            continue
+        A, B, portals = sleeve.unfold_strip(mesh, a, edges, faces, b)
+        bends = funnel(A, B, portals)
+        corners = [A] + [bd[2] for bd in bends] + [B]
+        got = sum(math.dist(p, q) for p, q in zip(corners, corners[1:]))
+        ref = _brute_force_length(A, B, portals)
+        assert got == pytest.approx(ref, rel=1e-9, abs=1e-12)
+        # the compiled funnel of meshlines._kernels_sleeve on the same portals
+        m = len(portals)
+        LV = np.array([p[0] for p in portals], np.int64)
+        RV = np.array([p[2] for p in portals], np.int64)
+        LX = np.array([p[1] for p in portals], float)
+        RX = np.array([p[3] for p in portals], float)
+        bi, bv, bx = np.empty(2 * m + 2, np.int64), np.empty(2 * m + 2, np.int64), np.empty((2 * m + 2, 2))
+        nb = ks._funnel(A[0], A[1], B[0], B[1], m, LV, RV, LX, RX, bi, bv, bx)
+        corners = [A] + [tuple(bx[t]) for t in range(nb)] + [B]
+        assert sum(math.dist(p, q) for p, q in zip(corners, corners[1:])) == pytest.approx(
+            ref, rel=1e-9, abs=1e-12
+        )

@@ -629,7 +629,7 @@ def test_straighten_is_validated():
 @pytest.mark.parametrize("case", ["saddle", "sphere", "torus"])
 def test_sleeve_compiled_releases_agree_with_the_python_passes(case, monkeypatch):
     """The compiled shortest path with vertex releases and the pure-Python single-strip passes reach the same
-    curve (the same limit; on the torus an equally long meridian)."""
+    curve (the same limit; on the torus a meridian of nearly the same length)."""
     from meshlines.methods import lawonn2014
 
     if case == "saddle":
@@ -646,8 +646,13 @@ def test_sleeve_compiled_releases_agree_with_the_python_passes(case, monkeypatch
     fast = smooth_curve(mesh, curve, **params)
     monkeypatch.setattr(lawonn2014._Run, "_sleeve_engine", "python")
     slow = smooth_curve(mesh, curve, **params)
-    assert fast.curve.length == pytest.approx(slow.curve.length, rel=1e-9)
-    if case != "torus":  # the tube's meridians are a family of equally short loops: compare lengths only
+    if case == "torus":
+        # the tube's discrete meridians are a family of locally shortest loops of nearly equal length (4.363
+        # to 4.370 here): the two may end on different members
+        assert fast.curve.length == pytest.approx(slow.curve.length, rel=5e-3)
+        assert fast.curve.length < curve.length and slow.curve.length < curve.length
+    else:
+        assert fast.curve.length == pytest.approx(slow.curve.length, rel=1e-9)
         assert hausdorff(fast.curve.positions, slow.curve.positions) < 1e-6 * mesh.mean_edge_length
 
 
