@@ -29,7 +29,7 @@ _EPS_THETA = 1e-6  # as the smoothing method's admissibility margin below π
 _jit = nb.njit(cache=True)
 
 # status codes of geodesic_run
-OK, NOT_A_STRIP, DEGENERATE = 0, 1, 2
+OK, NOT_A_STRIP, DEGENERATE, OUTSIDE = 0, 1, 2, 3
 
 
 def vertex_angle_sums(mesh):
@@ -288,13 +288,85 @@ def _corner(F, CA, f, v):
 
 
 @_jit
-def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, max_rounds):
+def _crossings(m, nb_, bend_i, bend_v, bend_x, Ax, Ay, Bx, By, LV, RV, LX, RX):
+    """Per portal the point where the funnel path crosses it: (ok, kind, a, b, s); kind 0 = vertex a, 1 = edge
+    a < b at parameter s from a. Not ok for a degenerate (parallel) crossing."""
+    nc = nb_ + 2
+    ci = np.empty(nc, np.int64)
+    cv = np.empty(nc, np.int64)
+    cx = np.empty((nc, 2))
+    ci[0], cv[0], cx[0, 0], cx[0, 1] = -1, -1, Ax, Ay
+    for t in range(nb_):
+        ci[t + 1], cv[t + 1], cx[t + 1, 0], cx[t + 1, 1] = bend_i[t], bend_v[t], bend_x[t, 0], bend_x[t, 1]
+    ci[nc - 1], cv[nc - 1], cx[nc - 1, 0], cx[nc - 1, 1] = m, -1, Bx, By
+    ck = np.empty(m, np.int64)
+    ca = np.empty(m, np.int64)
+    cb = np.empty(m, np.int64)
+    cs = np.empty(m)
+    k = 0
+    for i in range(m):
+        while k + 1 < nc - 1 and ci[k + 1] < i:
+            k += 1
+        lv, rv = LV[i], RV[i]
+        on = -1
+        for c in (k, k + 1):
+            if cv[c] >= 0 and (cv[c] == lv or cv[c] == rv):
+                on = cv[c]
+        s = 0.0
+        if on < 0:
+            sx, sy, ex_, ey_ = cx[k, 0], cx[k, 1], cx[k + 1, 0], cx[k + 1, 1]
+            dx, dy = ex_ - sx, ey_ - sy
+            Lx, Ly, Rx, Ry = LX[i, 0], LX[i, 1], RX[i, 0], RX[i, 1]
+            gx, gy = Rx - Lx, Ry - Ly
+            den = dx * gy - dy * gx
+            if den == 0.0:
+                return False, ck, ca, cb, cs
+            s = ((Lx - sx) * dy - (Ly - sy) * dx) / den
+            s = min(max(s, 0.0), 1.0)
+            if s <= _EPS_S:
+                on = lv
+            elif s >= 1 - _EPS_S:
+                on = rv
+        if on >= 0:
+            ck[i], ca[i], cb[i], cs[i] = 0, on, -1, 0.0
+        elif lv < rv:
+            ck[i], ca[i], cb[i], cs[i] = 1, lv, rv, s
+        else:
+            ck[i], ca[i], cb[i], cs[i] = 1, rv, lv, 1.0 - s
+    return True, ck, ca, cb, cs
+
+
+@_jit
+def _in_regions(V, ck, ca, cb, cs, owner, origin, T):
+    """Every crossing within the allowable region of its portal's owner (as ``_Run.in_region``)."""
+    for i in range(ck.shape[0]):
+        a = ca[i]
+        if ck[i] == 0:
+            x, y, z = V[a, 0], V[a, 1], V[a, 2]
+        else:
+            b, s = cb[i], cs[i]
+            w0 = 1.0 - s
+            x = 0.0 + w0 * V[a, 0] + s * V[b, 0]
+            y = 0.0 + w0 * V[a, 1] + s * V[b, 1]
+            z = 0.0 + w0 * V[a, 2] + s * V[b, 2]
+        j = owner[i]
+        d = math.sqrt((x - origin[j, 0]) ** 2 + (y - origin[j, 1]) ** 2 + (z - origin[j, 2]) ** 2)
+        if d > T[j] * (1 + 1e-12):
+            return False
+    return True
+
+
+@_jit
+def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, origin, max_rounds):
     """Shortest path from anchor A to anchor B through the strip with portals P0, releasing bends.
 
     ``anchors``: float array (2, 4) of (kind, a, b, s) for A and B (kind 0 = vertex a, 1 = edge a-b at s).
-    ``owner0[i]`` is the curve point whose point crosses portal i, ``T[j]`` the allowable radius of curve
-    point j. Returns ``(status, P, owner, ck, ca, cb, cs, rounds)``: the final portals with their owners and
-    per portal the crossing: kind 0 = vertex ``ca``, 1 = edge ``ca < cb`` at parameter ``cs`` from ``ca``.
+    ``owner0[i]`` is the curve point whose point crosses portal i; ``T[j]`` and ``origin[j]`` are the allowable
+    region of curve point j. Returns ``(status, P, owner, ck, ca, cb, cs, rounds)``: the portals of the
+    shortest path found whose every crossing lies in its owner's allowable region (status ``OUTSIDE`` when
+    not even the first, unreleased strip gives one), their owners, and per portal the crossing: kind 0 =
+    vertex ``ca``, 1 = edge ``ca < cb`` at parameter ``cs`` from ``ca``. Releases stop at the first round
+    whose path leaves a region.
     A released wedge's portals all get the owner with the largest T among the wedge's (the method's rules:
     points merging at v keep the origin of the largest T, and the points of a split copy it).
     """
@@ -306,10 +378,11 @@ def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, ma
     rounds = 0
     stalled = 0
     best_length = np.inf
-    bestP, best_owner = P, owner
-    finishing = False
     empty_i = np.zeros(0, np.int64)
     empty_f = np.zeros(0)
+    bestP, best_owner = P, owner
+    best_c = (empty_i, empty_i, empty_i, empty_f)
+    found = False
     while True:
         m = P.shape[0]
         faces = np.empty(m + 1, np.int64)
@@ -329,8 +402,11 @@ def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, ma
         nb_ = _funnel(Ax, Ay, Bx, By, m, LV, RV, LX, RX, bend_i, bend_v, bend_x)
         if nb_ < 0:
             return DEGENERATE, P, owner, empty_i, empty_i, empty_i, empty_f, rounds
-        if finishing:
-            break
+        ok, ck, ca, cb, cs = _crossings(m, nb_, bend_i, bend_v, bend_x, Ax, Ay, Bx, By, LV, RV, LX, RX)
+        if not ok:
+            return DEGENERATE, P, owner, empty_i, empty_i, empty_i, empty_f, rounds
+        if not _in_regions(V, ck, ca, cb, cs, owner, origin, T):
+            break  # the path has left an allowable region: keep the last state that did not
         # a release keeps the old path feasible (it still passes v), so the strip's shortest path never grows;
         # as a guard against rounding (near-ties at a vertex) the state with the shortest path is returned and
         # three rounds in a row without a shorter one end the search
@@ -341,15 +417,12 @@ def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, ma
             length += math.hypot(rx_ - qx, ry_ - qy)
             qx, qy = rx_, ry_
         if length < best_length * (1.0 - 1e-13):
-            best_length, bestP, best_owner = length, P, owner
+            best_length, bestP, best_owner, best_c = length, P, owner, (ck, ca, cb, cs)
+            found = True
             stalled = 0
         else:
             stalled += 1
         if rounds >= max_rounds or stalled >= 3:
-            if P is not bestP:  # back to the best state, for its crossings
-                P, owner = bestP, best_owner
-                finishing = True
-                continue
             break
         # release bends, from the last to the first so that earlier portal indices stay valid
         changed = False
@@ -435,53 +508,7 @@ def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, ma
             changed = True
         rounds += 1
         if not changed:
-            if P is not bestP:
-                P, owner = bestP, best_owner
-                finishing = True
-                continue
             break
-    # the crossings of the last funnel; its corners are A, the bends, B
-    m = P.shape[0]
-    nc = nb_ + 2
-    ci = np.empty(nc, np.int64)
-    cv = np.empty(nc, np.int64)
-    cx = np.empty((nc, 2))
-    ci[0], cv[0], cx[0, 0], cx[0, 1] = -1, -1, Ax, Ay
-    for t in range(nb_):
-        ci[t + 1], cv[t + 1], cx[t + 1, 0], cx[t + 1, 1] = bend_i[t], bend_v[t], bend_x[t, 0], bend_x[t, 1]
-    ci[nc - 1], cv[nc - 1], cx[nc - 1, 0], cx[nc - 1, 1] = m, -1, Bx, By
-    ck = np.empty(m, np.int64)
-    ca = np.empty(m, np.int64)
-    cb = np.empty(m, np.int64)
-    cs = np.empty(m)
-    k = 0
-    for i in range(m):
-        while k + 1 < nc - 1 and ci[k + 1] < i:
-            k += 1
-        lv, rv = LV[i], RV[i]
-        on = -1
-        for c in (k, k + 1):
-            if cv[c] >= 0 and (cv[c] == lv or cv[c] == rv):
-                on = cv[c]
-        s = 0.0
-        if on < 0:
-            sx, sy, ex_, ey_ = cx[k, 0], cx[k, 1], cx[k + 1, 0], cx[k + 1, 1]
-            dx, dy = ex_ - sx, ey_ - sy
-            Lx, Ly, Rx, Ry = LX[i, 0], LX[i, 1], RX[i, 0], RX[i, 1]
-            gx, gy = Rx - Lx, Ry - Ly
-            den = dx * gy - dy * gx
-            if den == 0.0:
-                return DEGENERATE, P, owner, empty_i, empty_i, empty_i, empty_f, rounds
-            s = ((Lx - sx) * dy - (Ly - sy) * dx) / den
-            s = min(max(s, 0.0), 1.0)
-            if s <= _EPS_S:
-                on = lv
-            elif s >= 1 - _EPS_S:
-                on = rv
-        if on >= 0:
-            ck[i], ca[i], cb[i], cs[i] = 0, on, -1, 0.0
-        elif lv < rv:
-            ck[i], ca[i], cb[i], cs[i] = 1, lv, rv, s
-        else:
-            ck[i], ca[i], cb[i], cs[i] = 1, rv, lv, 1.0 - s
-    return OK, P, owner, ck, ca, cb, cs, rounds
+    if not found:
+        return OUTSIDE, P, owner, empty_i, empty_i, empty_i, empty_f, rounds
+    return OK, bestP, best_owner, best_c[0], best_c[1], best_c[2], best_c[3], rounds

@@ -81,7 +81,10 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     released path fails a check), so the invariants hold. The sweeps of this option run in the Python
     reference (``CurveSmoother`` hands the run to it). At t > 0 only the points with κ⁰ = 0 take part. A
     contractible closed loop has no geodesic to go to: the shortening contracts it until the allowable
-    region binds, and never below three points.
+    region binds, and never below three points. The releases stop where the path would leave a point's
+    allowable region; an iteration whose sweep leaves a region (``region="rollback"``) keeps its
+    straightening, and the run stops there. The ``geodesic`` study compares the three on random cubic
+    surfaces and the cow and fandisk meshes.
 
 The monotonicity safeguard of spec §2.10 accepts a move only if the local sum Σ|κ| over the moved point and
 its neighbours does not grow by more than ``safeguard_tol`` (relative, default 0.05) of that local sum; the
@@ -458,9 +461,11 @@ class CurveSmoother:
         return self._tables
 
     # ------------------------------------------------------------------------------------------------
-    def _geodesic_run(self, a, edges, owner, b, T):
+    def _geodesic_run(self, a, edges, owner, b, T, origin):
         """:func:`meshlines._kernels_sleeve.geodesic_run` for a run of ``straighten="sleeve"``: (surface point
-        per portal, owner per portal), or None where the compiled path declines (not a strip, degenerate)."""
+        per portal, owner per portal), or None where the compiled path declines (not a strip, degenerate, or
+        outside the allowable regions from the start). ``T`` and ``origin``: the allowable region of every
+        curve point (the owners index them)."""
         from meshlines import _kernels_sleeve as ks
 
         m = self.mesh
@@ -486,7 +491,7 @@ class CurveSmoother:
         P0 = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
         o0 = np.asarray(owner, dtype=np.int64)
         status, _, own, ck, ca, cb, cs, _ = ks.geodesic_run(
-            *self._sleeve_tables, anchors, P0, o0, T, 20 * len(P0) + 1000
+            *self._sleeve_tables, anchors, P0, o0, T, origin, 20 * len(P0) + 1000
         )
         if status != ks.OK:
             return None
@@ -765,14 +770,27 @@ class _Run:
             saved = ([cp.copy() for cp in self.pts], dict(self.stats), self.stalled, self.max_local_increase)
 
             move_tol = p["safeguard_tol"]
+            kept = None
             for _attempt in range(2):
                 for cp in self.pts:
                     cp.start = self.xyz(cp.sp)
+                straightened = None
                 if p["straighten"] == "sleeve":
                     self.straighten_runs()
+                    straightened = ([cp.copy() for cp in self.pts], dict(self.stats), self.max_local_increase)
                 self.sweep()
                 reason = self.test_abort_criteria()
                 if reason == "allowable_region":
+                    if straightened is not None:
+                        # the sweep left the region, the straightening (checked point by point) did not: keep
+                        # the straightened curve if it is within the whole-iteration growth bound
+                        self.pts = [cp.copy() for cp in straightened[0]]
+                        self.stats, self.max_local_increase = dict(straightened[1]), straightened[2]
+                        K = self.total()
+                        if self.length() < self._length_before(saved) and (
+                            K <= self.K_prev * (1 + p["growth_tol"]) + 1e-12
+                        ):
+                            kept = K
                     break
                 self.handle_critical_vertices()
                 K = self.total()
@@ -785,6 +803,13 @@ class _Run:
                 reason = "curvature_increase"
                 p["safeguard_tol"] = min(move_tol, p["growth_tol"])
             p["safeguard_tol"] = move_tol
+            if kept is not None:
+                # stop at the region, with this iteration's straightening (straighten="sleeve")
+                self.iters = it
+                self.K_prev = kept
+                self.history.append(self._hist(it, kept, self._max_disp()))
+                self.reason = "allowable_region"
+                break
             if reason in ("allowable_region", "curvature_increase"):
                 # restore the curve of the previous iteration, so the result respects the region / monotonicity
                 self._restore(saved)
@@ -796,6 +821,15 @@ class _Run:
             if reason is not None:
                 self.reason = reason
                 break
+
+    def _length_before(self, saved):
+        """Length of the curve saved at the start of an iteration."""
+        keep = self.pts
+        self.pts = saved[0]
+        try:
+            return self.length()
+        finally:
+            self.pts = keep
 
     def _restore(self, saved):
         """Put back the curve and bookkeeping saved at the start of an iteration."""
@@ -944,7 +978,8 @@ class _Run:
         shortest path through the run's own strip (:func:`meshlines.sleeve.strip_shortest_path`)."""
         if self._sleeve_engine == "compiled":
             T = np.array([cp.T for cp in self.pts])
-            out = self.solver._geodesic_run(a, edges, owner, b, T)
+            origin = np.array([cp.origin for cp in self.pts], dtype=np.float64).reshape(-1, 3)
+            out = self.solver._geodesic_run(a, edges, owner, b, T, origin)
             if out is not None:
                 yield out
         crossing = strip_shortest_path(self.mesh, a, edges, b)

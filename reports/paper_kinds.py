@@ -49,6 +49,7 @@ PAPER_KINDS = (
     "spline-comparison",
     "gallery",
     "feature-lines",
+    "geodesic",
 )
 
 
@@ -938,6 +939,91 @@ def _gallery(rows, ctx):
         ctx.notes.append(f"gallery skipped: off-screen rendering failed ({e})")
 
 
+# ------------------------------------------------------------------------------------------------------------
+# t = 0 against the geodesic (the `geodesic` study)
+
+
+def _geodesic(rows, ctx):
+    """Per dataset and method: the excess length over the edge-flip geodesic from the same initial curve,
+    iterations, reasons and seconds; plus the share of trials within 0.5 % of the geodesic."""
+    from .table import Table
+    from .tables import _mean_ci
+
+    ok = [r for r in rows if is_ok(r)]
+    ref = {}
+    for r in ok:
+        if method_name(r) == "edgeflip_geodesic":
+            ref[
+                (dataset_of(r), r.get("dataset_seed"), json.dumps(r.get("dataset_params"), sort_keys=True))
+            ] = r
+    if not ref:
+        ctx.notes.append("geodesic: no edgeflip_geodesic trials, so no reference length: section left out")
+        return
+    groups = {}
+    for r in ok:
+        if method_name(r) == "edgeflip_geodesic":
+            continue
+        g = ref.get(
+            (dataset_of(r), r.get("dataset_seed"), json.dumps(r.get("dataset_params"), sort_keys=True))
+        )
+        if g is None:
+            continue
+        lr, lg = to_float(r.get("length_ratio")), to_float(g.get("length_ratio"))
+        if not (math.isfinite(lr) and math.isfinite(lg) and lg > 0):
+            continue
+        sub = _d(r, "subdivide")
+        ds = dataset_of(r) if sub in (None, 0, "0", "") else f"{dataset_of(r)} (subdivided)"
+        groups.setdefault((ds, method_of(r)), []).append((100.0 * (lr / lg - 1.0), r))
+    recs = []
+    for (ds, method), items in groups.items():
+        exc = [e for e, _ in items]
+        m, _, _, lo, hi = _mean_ci(exc, ctx.confidence)
+        reasons = {}
+        for _, r in items:
+            reasons[r.get("reason")] = reasons.get(r.get("reason"), 0) + 1
+        rec = {
+            "dataset": ds,
+            "method": method,
+            "trials": len(items),
+            "excess_mean": m,
+            "excess_ci_low": lo,
+            "excess_ci_high": hi,
+            "excess_max": max(exc),
+            "within": f"{sum(1 for e in exc if e <= 0.5)}/{len(exc)}",
+            "iterations_mean": _mean_ci([to_float(r.get("iterations")) for _, r in items], ctx.confidence)[0],
+            "seconds_mean": _mean_ci([to_float(r.get("seconds")) for _, r in items], ctx.confidence)[0],
+            "reasons": ", ".join(f"{k} {v}" for k, v in sorted(reasons.items(), key=str)),
+        }
+        recs.append(rec)
+    recs.sort(key=lambda rec: (rec["dataset"], rec["method"]))
+    display = [
+        {"label": "dataset", "key": "dataset"},
+        {"label": "method", "key": "method"},
+        {"label": "trials", "key": "trials"},
+        {
+            "label": "excess length %",
+            "mean": "excess_mean",
+            "ci": ("excess_ci_low", "excess_ci_high"),
+            "digits": 3,
+        },
+        {"label": "max %", "key": "excess_max", "digits": 3},
+        {"label": "within 0.5 %", "key": "within"},
+        {"label": "iterations", "key": "iterations_mean", "digits": 1},
+        {"label": "seconds", "key": "seconds_mean", "digits": 3},
+        {"label": "stopped by", "key": "reasons"},
+    ]
+    tab = Table(
+        recs,
+        title="t = 0 against the edge-flip geodesic from the same initial curve",
+        display=display,
+        caption="Excess length = 100·(L / L_edge-flip − 1) per trial (L from length_ratio), mean ± half-width "
+        f"of the {100 * ctx.confidence:g} % t-interval; negative where the method found a shorter locally "
+        "shortest path than the edge-flip solver, large where the allowable region binds.",
+    )
+    used = [r for items in groups.values() for _, r in items]
+    ctx.add_table("geodesic", tab, f"{len(used)} trials | {ctx.param_summary(used)}")
+
+
 def _feature_lines(rows, ctx):
     from .lines_report import build_feature_lines
 
@@ -946,6 +1032,7 @@ def _feature_lines(rows, ctx):
 
 _BUILDERS = {
     "feature-lines": _feature_lines,
+    "geodesic": _geodesic,
     "convergence": _convergence,
     "robustness": _robustness,
     "benchmark-meshes": _benchmark,

@@ -157,7 +157,12 @@ def test_compiled_releases_never_lengthen_the_strip_path(seed):
         a, run, b = pts[best[0] - 1], list(pts[best[0] : best[1]]), pts[best[1]]
         plain = strip_shortest_path(mesh, a, [p.verts for p in run], b)
         got = CurveSmoother(mesh)._geodesic_run(
-            a, [p.verts for p in run], list(range(len(run))), b, np.ones(len(run))
+            a,
+            [p.verts for p in run],
+            list(range(len(run))),
+            b,
+            np.full(len(run), 1e9),
+            np.zeros((len(run), 3)),
         )
         if plain is None or got is None:
             continue

@@ -667,3 +667,18 @@ def test_sleeve_straightening_keeps_a_contractible_loop_a_loop():
         )
         assert res.curve.closed and len(res.curve) >= 3
         assert res.curve.length <= curve.length
+
+
+def test_sleeve_straightening_stops_at_a_binding_region_with_its_progress():
+    """When the geodesic lies outside the allowable region, straighten="sleeve" moves the curve as far as the
+    regions allow and stops there (reason "allowable_region"), every point within its region; the
+    iteration whose sweep left a region keeps its straightening instead of being undone."""
+    n = 41
+    mesh = grid_mesh(n, height=lambda x, y: 0.3 * (x * x - y * y))
+    curve = dijkstra_curve(mesh, [4 * n + 2, 20 * n + 37, 36 * n + 4])
+    res = _check_invariants(
+        mesh, curve, t=0.0, tau=0.0, iterations=30, rings=2, step="desired", straighten="sleeve"
+    )
+    plain = smooth_curve(mesh, curve, t=0.0, tau=0.0, iterations=30, rings=2, step="desired")
+    assert res.reason == "allowable_region" and res.iterations >= 1
+    assert res.curve.length < plain.curve.length < curve.length

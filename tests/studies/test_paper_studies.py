@@ -20,6 +20,7 @@ PLANS = {
     "anatomical": 6 * 2,  # 2 phantoms + 4 shared meshes x 2 t
     "spline-comparison": 2 * 10 * 16,  # 2 curve families x 10 surfaces x 16 configurations
     "gallery": 4 * 2,  # t x n
+    "geodesic": 4 * 4 * 3,  # (cubic, subdivided cubic, cow, fandisk) x 4 surfaces/curves x 3 methods
 }
 
 
@@ -295,3 +296,33 @@ def test_tiny_benchmark_meshes_skip_with_a_reason_for_another_root(tmp_path):
     rows = load_results(tmp_path / "s.sqlite")
     assert summary.complete and {r["status"] for r in rows} == {"skipped"}
     assert all("elsewhere" in r["error"] and "absent" in r["error"] for r in rows)
+
+
+def test_geodesic_study_sleeve_reaches_the_edge_flip_length(tmp_path):
+    """The ``geodesic`` study on its synthetic dataset (2 random cubic surfaces, 41 x 41): t = 0 with
+    straighten="sleeve" ends at the edge-flip geodesic's length, the method as published above it."""
+    d = _definition("geodesic")
+    d["repetitions"] = 2
+    d["datasets"] = [x for x in d["datasets"] if x["id"] == "cubic-random"]
+    d["datasets"][0].pop("grid")
+    run_study(d, store=tmp_path / "g.sqlite", executor="serial", progress=False)
+    rows = load_results(tmp_path / "g.sqlite")
+    assert {r["status"] for r in rows} == {"ok"} and len(rows) == 6
+    by = {}
+    for r in rows:
+        by.setdefault(r["repetition"], {})[r["method.straighten"] or "edge-flip"] = r["length_ratio"]
+    for lengths in by.values():
+        assert lengths["sleeve"] == pytest.approx(lengths["edge-flip"], rel=1e-6)
+        assert lengths["none"] > lengths["sleeve"] * (1 + 1e-3)
+    # its report: the excess length over the edge-flip geodesic per dataset and method
+    from meshlines.reports import write_report
+
+    write_report(tmp_path / "g.sqlite", None, tmp_path / "report", kind="auto", embed_images=False)
+    import csv
+
+    with open(tmp_path / "report" / "tables" / "geodesic.csv", newline="") as fh:
+        table = {r["method"]: r for r in csv.DictReader(line for line in fh if not line.startswith("#"))}
+    sleeve = next(r for m, r in table.items() if "straighten=sleeve" in m)
+    plain = next(r for m, r in table.items() if "straighten=none" in m)
+    assert abs(float(sleeve["excess_mean"])) < 1e-4 and sleeve["within"] == "2/2"
+    assert float(plain["excess_mean"]) > 0.1 and plain["within"] == "0/2"
