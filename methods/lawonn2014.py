@@ -919,7 +919,8 @@ class _Run:
             else:
                 # locally shortest at v (both sides >= π, a saddle vertex): all such points of the pass
                 # offer the same side (left on even passes, right on odd ones), so that a stretch of them
-                # gives one wide strip instead of one crossing over the curve at every vertex
+                # gives one wide strip instead of crossing over the curve at every vertex, and both sides
+                # get their turn
                 pick = sides[self._sleeve_pass % 2]
                 side = pick[1] if pick[1] else sides[1 - self._sleeve_pass % 2][1]
             return [(v, w) for w, _ in side]
@@ -1027,9 +1028,8 @@ class _Run:
         if ib >= n:
             trial[0] = B2
         if self.closed and len(trial) < 3:
-            return (
-                False  # a contractible loop shortened to nothing: keep it a loop (the region normally binds)
-            )
+            # a contractible loop shortened to nothing: keep it a loop (the region normally binds first)
+            return False
         self.pts = trial
         after = self._range_abs(ia, ia + len(new) + 1)
         if self.accept(before, after):
