@@ -76,7 +76,8 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     iterations. Where the strip's shortest path wraps round a vertex whose angle on the other side is
     below π, the compiled :func:`meshlines._kernels_sleeve.geodesic_run` moves the strip to that side and
     repeats, so one pass crosses all the vertex layers between the curve and the geodesic (the Python
-    single-strip passes, ``_Run._sleeve_engine = "python"``, reach the same limit one layer per pass). The
+    single-strip passes, ``_Run._sleeve_engine = "python"``, move one layer per pass to the same limit, or
+    on a torus to an equally short meridian). The
     runs are judged by the same safeguard as single moves (and fall back to the single strip when the
     released path fails a check), so the invariants hold. The sweeps of this option run in the Python
     reference (``CurveSmoother`` hands the run to it). At t > 0 only the points with κ⁰ = 0 take part. A
