@@ -284,7 +284,9 @@ def shared_meshes_dir():
     return p if p.is_dir() else None
 
 
-def real_mesh_rows(repeats, names=("fandisk.off", "bunny.off"), target_faces=700_000):
+def real_mesh_rows(
+    repeats, names=("fandisk.off", "bunny.off"), target_faces=700_000, variants=CPP_VARIANTS[:2]
+):
     """Kernel vs libigl vs the C++ reference on Loop-subdivided real meshes (``igl.loop`` until at least
     ``target_faces`` faces); one row per mesh and tool. Meshes absent from the shared folder are reported."""
     from meshlines.io import read_mesh
@@ -317,7 +319,7 @@ def real_mesh_rows(repeats, names=("fandisk.off", "bunny.off"), target_faces=700
         rows.append(
             ("  libigl", t_igl, f"principal_curvature(radius=2); curvature/libigl = {t_curv / t_igl:.2f}")
         )
-        rows += cpp_rows(V, F, geo, t_kernel, t_fg, repeats, CPP_VARIANTS[:2])
+        rows += cpp_rows(V, F, geo, t_kernel, t_fg, repeats, variants)
     return rows
 
 
@@ -335,7 +337,10 @@ def main():
     )
     args = ap.parse_args()
     if args.real:
-        rows = real_mesh_rows(1 if args.quick else args.repeats)
+        if args.quick:  # a smoke run: one mesh, one subdivision level, the -O2 build only
+            rows = real_mesh_rows(1, names=("fandisk.off",), target_faces=40_000, variants=CPP_VARIANTS[:1])
+        else:
+            rows = real_mesh_rows(args.repeats)
         width = max(18, *(len(name) for name, _, _ in rows))
         print("\n".join(f"{name:<{width}} {t:>9.3f}  {note}" for name, t, note in rows))  # noqa: T201
         return

@@ -23,3 +23,20 @@ def test_benchmark_script_quick_run(script, tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     lines = proc.stdout.strip().splitlines()
     assert len(lines) >= 3, proc.stdout  # a table header and at least two rows of figures
+
+
+def test_real_mesh_benchmark_quick_run(tmp_path, shared_meshes):
+    """``bench_lines.py --real --quick`` on Loop-subdivided fandisk: kernel, libigl and C++ rows."""
+    script = BENCH / "bench_lines.py"
+    if not script.exists():
+        pytest.skip("benchmarks/ not present (not a source checkout)")
+    proc = subprocess.run(
+        [sys.executable, str(script), "--real", "--quick"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=600,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    out = proc.stdout
+    assert "fandisk.off x" in out and "libigl" in out and "C++" in out, out
