@@ -43,6 +43,12 @@ def _add_draw_arguments(p):
     p.add_argument("-n", "--iterations", type=int, default=20, help="iterations (20)")
     p.add_argument("-k", "--rings", type=int, default=2, help="allowable region k-ring radius (2)")
     p.add_argument("--region", action="store_true", help="show the allowable region on the surface")
+    p.add_argument(
+        "--straighten",
+        choices=("none", "sleeve"),
+        default="none",
+        help="sleeve: t = 0 jumps to the shortest path (see meshlines.methods.lawonn2014; default none)",
+    )
     p.add_argument("--out", metavar="DIR", default="draw_out", help="folder the 's' key saves to (draw_out)")
     p.add_argument("--size", metavar="W,H", default="1024,768", help="window size in pixels (1024,768)")
     p.add_argument(
@@ -57,7 +63,10 @@ def _run_draw(args):
 
     mesh = _load(args)
     size = _parse_numbers(args.size, name="--size", count=2, kind=int)
-    ctl = DrawController(mesh, t=args.t, tau=args.tau, iterations=args.iterations, rings=args.rings)
+    options = {"straighten": args.straighten} if args.straighten != "none" else None
+    ctl = DrawController(
+        mesh, t=args.t, tau=args.tau, iterations=args.iterations, rings=args.rings, smooth_options=options
+    )
     if args.vertices and args.curve:
         raise CLIError("give --vertices or --curve, not both")
     if args.curve:

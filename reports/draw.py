@@ -10,7 +10,7 @@ change. With ``off_screen=True`` the window runs headless (EGL), which is how th
 ``meshlines draw --no-window`` takes a screenshot.
 
 Keys in the window: ``u`` undo the last pick, ``c`` close/open the loop, ``x`` clear, ``r`` show/hide the
-allowable region, ``s`` save to the output folder.
+allowable region, ``g`` switch ``straighten="sleeve"`` on or off, ``s`` save to the output folder.
 
 Speed: the per-mesh precomputation of the smoothing method (:class:`~meshlines.methods.CurveSmoother`) is
 built once per controller, Dijkstra legs between consecutive picks are cached, and a parameter change
@@ -242,6 +242,13 @@ class DrawController:
             self.params[name] = v
             self._changed(rebuild=False)
 
+    def toggle_straighten(self):
+        """Switch ``straighten`` between ``"none"`` and ``"sleeve"`` (t = 0 then jumps to the shortest path,
+        see :mod:`meshlines.methods.lawonn2014`) and re-smooth."""
+        on = self.smooth_options.get("straighten", "none") == "sleeve"
+        self.smooth_options = dict(self.smooth_options, straighten="none" if on else "sleeve")
+        self._changed(rebuild=False)
+
     def smooth(self):
         """Run the smoothing on the current initial curve; returns the result (or None)."""
         self.result, self.error = None, None
@@ -371,13 +378,14 @@ class DrawWindow:
             ("c", controller.toggle_closed),
             ("x", controller.clear),
             ("r", self.toggle_region),
+            ("g", controller.toggle_straighten),
             ("s", self.save),
         ):
             self.plotter.add_key_event(key, fn)
         if not off_screen:
             self.plotter.enable_point_picking(
                 callback=self.on_pick,
-                show_message="click: add vertex   u: undo   c: close   x: clear   r: region   s: save",
+                show_message="click: add vertex   u: undo   c: close   x: clear   r: region   g: straighten   s: save",
                 show_point=False,
                 use_picker=True,
                 pickable_window=False,
@@ -495,6 +503,8 @@ class DrawWindow:
         self._draw_surface()
         prm = ctl.params
         line = f"t={prm['t']:.2f}  tau={prm['tau']:.2f}  n={prm['iterations']}  k={prm['rings']}"
+        if ctl.smooth_options.get("straighten", "none") != "none":
+            line += f"  straighten={ctl.smooth_options['straighten']}"
         if ctl.result is not None:
             r = ctl.result
             line += f"   K/K0={r.ratio:.3f} ({r.reason}, {len(r.curve)} points)"

@@ -40,6 +40,24 @@ def test_picks_build_the_dijkstra_path_and_the_smoothing_matches_a_direct_run(sp
     assert ctl.result.K == pytest.approx(direct.K)
 
 
+def test_toggle_straighten_resmooths_with_the_option(sphere):
+    """The ``g`` key's action: the same curve as a direct run with straighten="sleeve", and back."""
+    ctl = DrawController(sphere, t=0.0, tau=0.0, iterations=20, rings=6)
+    a, b, _ = _picks(sphere)
+    ctl.pick(a)
+    ctl.pick(b)
+    plain = ctl.result.curve
+    ctl.toggle_straighten()
+    assert ctl.state()["smooth_options"] == {"straighten": "sleeve"}
+    ref = smooth_curve(
+        sphere, dijkstra_curve(sphere, [a, b]), t=0.0, tau=0.0, iterations=20, rings=6, straighten="sleeve"
+    )
+    assert ctl.result.curve.points == ref.curve.points
+    assert ctl.result.curve.length < plain.length
+    ctl.toggle_straighten()
+    assert ctl.result.curve.points == plain.points
+
+
 def test_undo_reopens_then_removes_and_clear_empties(sphere):
     ctl = DrawController(sphere)
     for v in _picks(sphere):

@@ -61,6 +61,23 @@ def test_draw_without_window_saves_curves_parameters_and_screenshot(files, tmp_p
     assert img.shape[:2] == (768, 1024)
 
 
+def test_draw_straighten_option_is_passed_to_the_smoothing(files, tmp_path):
+    """``meshlines draw --straighten sleeve``: the saved smoothed curve is the one smooth_curve gives with
+    that option, and the option is recorded with the parameters."""
+    pytest.importorskip("pyvista")
+    from meshlines.methods import smooth_curve
+
+    d, m = files
+    out = tmp_path / "drawn"
+    argv = ["draw", str(d / "s.off"), "--vertices", "0,200", "-t", "0", "--tau", "0", "-k", "6"]
+    assert main([*argv, "--straighten", "sleeve", "--no-window", "--out", str(out)]) == 0
+    state = json.loads((out / "curve_params.json").read_text())
+    assert state["smooth_options"] == {"straighten": "sleeve"}
+    smoothed = SurfaceCurve.from_json(m, out / "curve_smoothed.json")
+    ref = smooth_curve(m, dijkstra_curve(m, [0, 200]), t=0.0, tau=0.0, rings=6, straighten="sleeve")
+    assert smoothed.points == ref.curve.points
+
+
 def test_draw_no_window_needs_a_curve(files, capsys):
     d, _ = files
     assert main(["draw", str(d / "s.off"), "--no-window"]) == 2
