@@ -6,7 +6,10 @@ isometrically into the plane (each triangle unfolded across the edge it shares w
 the edges carrying the points are the *portals* of a simple polygon, and the shortest path from A to B that
 stays inside the strip is found by the funnel algorithm (Lee & Preparata 1984; Hershberger & Snoeyink 1994)
 in one pass over the portals. The path is straight except at strip vertices where it wraps around the
-funnel's inner side; those become vertex points of the new run.
+funnel's inner side; those become vertex points of the new run. :func:`strip_shortest_path` takes any
+sequence of portal edges whose consecutive members share one face (the smoothing method adds the spokes of
+a vertex point's inner side, so the strip fans round it); portal end points at the funnel's apex vertex
+constrain nothing.
 
 Within its strip this path is the limit of the smoothing method's t = 0 sweeps on the run with A and B held:
 each edge move of the method puts a point onto the unfolded straight line of its neighbours, and the fixed
