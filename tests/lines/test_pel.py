@@ -5,6 +5,16 @@ per-vertex oracles for the illumination gradient, the smoothing pass and the PEL
 import numpy as np
 import pytest
 from scipy.optimize import brentq
+from shading_refs import (
+    LIGHT,
+    arc_distance_to_roots,
+    cylinder_slope,
+    elliptic_cylinder,
+    hausdorff,
+    jittered_sphere,
+    sphere_mesh,
+    unit,
+)
 
 import meshlines.datasets_gen as dg
 from meshlines import Mesh, registry, testing
@@ -16,50 +26,8 @@ from meshlines.methods.lines_pel import (
     photic_extremum_lines,
 )
 
-LIGHT = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
-
-
-def unit(v):
-    v = np.asarray(v, dtype=float)
-    return v / np.linalg.norm(v)
-
-
-def sphere_mesh(level, R=1.0):
-    s = dg.sphere(R, subdivisions=level)
-    return Mesh(s.V, s.F)
-
-
-def jittered_sphere(level, jitter, seed=0):
-    """Icosphere with vertices moved randomly along the unit sphere (an irregular triangulation)."""
-    s = dg.sphere(1.0, subdivisions=level)
-    h = Mesh(s.V, s.F).mean_edge_length
-    V = s.V + np.random.default_rng(seed).uniform(-jitter * h, jitter * h, s.V.shape)
-    return Mesh(V / np.linalg.norm(V, axis=1, keepdims=True), s.F)
-
-
-def elliptic_cylinder(a, b, n_around, height=2.0):
-    """x = a cos t, y = b sin t, |z| ≤ height/2, about square triangles."""
-    spacing = 2 * np.pi * np.sqrt((a * a + b * b) / 2) / n_around
-    c = dg.cylinder(1.0, height, n_around=n_around, n_along=int(round(height / spacing)) + 1)
-    return Mesh(c.V * np.array([a, b, 1.0]), c.F)
-
-
 # ------------------------------------------------------------------------------------------------------------
 # exact solutions
-
-
-def cylinder_slope(a, b, light):
-    """``df/ds(t)`` for ``f = n·l`` on the elliptic cylinder, ``s`` the arc length around it (closed form)."""
-    lx, ly = unit(light)[:2]
-
-    def F1(t):
-        q = np.sqrt(a * a * np.sin(t) ** 2 + b * b * np.cos(t) ** 2)
-        A = b * lx * np.cos(t) + a * ly * np.sin(t)
-        At = -b * lx * np.sin(t) + a * ly * np.cos(t)
-        qt = (a * a - b * b) * np.sin(t) * np.cos(t) / q
-        return (At / q - A * qt / q**2) / q
-
-    return F1
 
 
 def cylinder_critical_points(a, b, light):
@@ -76,15 +44,6 @@ def cylinder_critical_points(a, b, light):
     roots = np.array([brentq(dF1, t[i], t[i + 1], xtol=1e-13) for i in idx])
     curv = (dF1(roots + 1e-4) - dF1(roots - 1e-4)) / 2e-4
     return roots, np.sign(F1(roots)) * curv < 0
-
-
-def arc_distance_to_roots(P, a, b, roots):
-    """Arc-length distance of points on the elliptic cylinder to the nearest ruling ``t = root``, and which."""
-    t = np.mod(np.arctan2(P[:, 1] / b, P[:, 0] / a), 2 * np.pi)
-    dt = np.abs(np.mod(t[:, None] - roots[None] + np.pi, 2 * np.pi) - np.pi)
-    j = np.argmin(dt, axis=1)
-    q = np.sqrt(a * a * np.sin(roots[j]) ** 2 + b * b * np.cos(roots[j]) ** 2)
-    return dt[np.arange(len(t)), j] * q, j
 
 
 def headlight_sphere_circles(R, d):
@@ -189,11 +148,6 @@ def test_orthographic_headlight_pel_on_a_sphere_is_the_contour():
 
 # ------------------------------------------------------------------------------------------------------------
 # response to the light, invariance
-
-
-def hausdorff(P, Q):
-    d = np.linalg.norm(P[:, None, :] - Q[None, :, :], axis=2)
-    return max(d.min(axis=1).max(), d.min(axis=0).max())
 
 
 def test_moving_the_light_moves_the_lines():
