@@ -35,6 +35,7 @@ import numpy as np
 from meshlines import Mesh, SurfaceCurve, SurfacePoint
 from meshlines.initial_curves import dijkstra_curve
 from meshlines.methods import CurveSmoother
+from meshlines.testing import cubic_height, zigzag_path
 
 
 def grid(n, height, extent=1.0):
@@ -45,24 +46,6 @@ def grid(n, height, extent=1.0):
     a = (j * n + i).ravel()
     F = np.r_[np.c_[a, a + 1, a + n + 1], np.c_[a, a + n + 1, a + n]]
     return Mesh(np.c_[x, y, height(x, y)], F)
-
-
-def cubic(c):
-    A, B, C, D, E, F_, G = c
-    return lambda x, y: (
-        A * x * x + B * x * y + C * y * y + D * x**3 + E * x * x * y + F_ * x * y * y + G * y**3
-    )
-
-
-def zigzag(n=41, start=(2, 11)):
-    i, j = start
-    path = [j * n + i]
-    for _ in range(9):
-        for step in "hhdd":
-            i += 1
-            j += step == "d"
-            path.append(j * n + i)
-    return path
 
 
 def median_time(fn, repeats):
@@ -98,8 +81,8 @@ def bench_table1(repeats, engines):
             rng = np.random.default_rng(0)  # the same surfaces for both engines
             loops, calls = [], []
             for _ in range(repeats):
-                mesh = grid(41, cubic(rng.uniform(-0.25, 0.25, 7)))
-                curve = SurfaceCurve(mesh, [SurfacePoint.vertex(v) for v in zigzag()])
+                mesh = grid(41, cubic_height(rng.uniform(-0.25, 0.25, 7)))
+                curve = SurfaceCurve(mesh, [SurfacePoint.vertex(v) for v in zigzag_path()])
                 loop, call, res = timed_smooth(mesh, curve, engine, t=t, iterations=100)
                 loops.append(loop)
                 calls.append(call)
