@@ -277,29 +277,22 @@ def cpp_rows(V, F, geo, t_kernel, t_kernel_fg, repeats, variants):
     return rows
 
 
-def shared_meshes_dir():
-    """``MESHLINES_SHARED_MESHES`` or ``<repo>/../shared/meshes``; None when absent."""
-    env = os.environ.get("MESHLINES_SHARED_MESHES")
-    p = Path(env) if env else Path(__file__).resolve().parents[1].parent / "shared" / "meshes"
-    return p if p.is_dir() else None
-
-
-def real_mesh_rows(
-    repeats, names=("fandisk.off", "bunny.off"), target_faces=700_000, variants=CPP_VARIANTS[:2]
-):
+def real_mesh_rows(repeats, names=("fandisk", "bunny"), target_faces=700_000, variants=CPP_VARIANTS[:2]):
     """Kernel vs libigl vs the C++ reference on Loop-subdivided real meshes (``igl.loop`` until at least
-    ``target_faces`` faces); one row per mesh and tool. Meshes absent from the shared folder are reported."""
+    ``target_faces`` faces); one row per mesh and tool. Meshes absent from the shared folder
+    (:func:`meshlines.datasets_gen.real_mesh_catalogue`) are reported."""
+    from meshlines.datasets_gen.catalogue import real_mesh_catalogue
     from meshlines.io import read_mesh
 
-    folder = shared_meshes_dir()
-    if folder is None:
+    catalogue = {m.name: m for m in real_mesh_catalogue()}
+    if not any(catalogue[n].exists for n in names):
         return [("real meshes", float("nan"), "../shared/meshes not found (set MESHLINES_SHARED_MESHES)")]
     import igl
 
     rows = []
-    for name in names:
-        path = folder / name
-        if not path.exists():
+    for entry in (catalogue[n] for n in names):
+        name, path = entry.file, entry.path
+        if not entry.exists:
             rows.append((name, float("nan"), "not in the shared folder"))
             continue
         V, F = read_mesh(path)
@@ -338,7 +331,7 @@ def main():
     args = ap.parse_args()
     if args.real:
         if args.quick:  # a smoke run: one mesh, one subdivision level, the -O2 build only
-            rows = real_mesh_rows(1, names=("fandisk.off",), target_faces=40_000, variants=CPP_VARIANTS[:1])
+            rows = real_mesh_rows(1, names=("fandisk",), target_faces=40_000, variants=CPP_VARIANTS[:1])
         else:
             rows = real_mesh_rows(args.repeats)
         width = max(18, *(len(name) for name, _, _ in rows))
