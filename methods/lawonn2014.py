@@ -671,8 +671,8 @@ class _Run:
     def total(self):
         return float(sum(self.abs_kappa_at(i) for i in range(len(self.pts))))
 
-    def length(self):
-        X = np.array([cp.sp.position(self.V) for cp in self.pts])
+    def length(self, pts=None):
+        X = np.array([cp.sp.position(self.V) for cp in (self.pts if pts is None else pts)])
         if self.closed:
             X = np.vstack([X, X[:1]])
         return float(np.linalg.norm(np.diff(X, axis=0), axis=1).sum())
@@ -788,7 +788,7 @@ class _Run:
                         self.pts = [cp.copy() for cp in straightened[0]]
                         self.stats, self.max_local_increase = dict(straightened[1]), straightened[2]
                         K = self.total()
-                        if self.length() < self._length_before(saved) and (
+                        if self.length() < self.length(saved[0]) and (
                             K <= self.K_prev * (1 + p["growth_tol"]) + 1e-12
                         ):
                             kept = K
@@ -822,15 +822,6 @@ class _Run:
             if reason is not None:
                 self.reason = reason
                 break
-
-    def _length_before(self, saved):
-        """Length of the curve saved at the start of an iteration."""
-        keep = self.pts
-        self.pts = saved[0]
-        try:
-            return self.length()
-        finally:
-            self.pts = keep
 
     def _restore(self, saved):
         """Put back the curve and bookkeeping saved at the start of an iteration."""

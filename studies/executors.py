@@ -24,7 +24,6 @@ import os
 import pickle
 import select
 import signal
-import struct
 import subprocess
 import sys
 import tempfile
@@ -33,6 +32,7 @@ import time
 import uuid
 from collections import deque
 
+from ._subprocess_trial import HEADER
 from .trial import _record, execute_trial
 
 __all__ = ["SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor"]
@@ -275,7 +275,7 @@ class _TrialChild:
 
     def run(self, spec, timeout):
         """The record of one trial; raises ``TimeoutError`` or ``ChildProcessError`` (the child is then dead)."""
-        header = _FRAME
+        header = HEADER
         started = time.monotonic()
         payload = pickle.dumps(spec)
         try:
@@ -319,7 +319,6 @@ class _TrialChild:
 
 
 _children = threading.local()  # one child per worker thread
-_FRAME = struct.Struct("<Q")  # the length header of studies/_subprocess_trial.py --loop
 
 
 def _execute_in_subprocess(spec, timeout):
