@@ -594,6 +594,8 @@ class _Run:
         self.VL = vertex_list(solver.mesh)
         self._spoke_cache = {}
         self.revisits = {}  # vertex -> how often the curve was moved back onto it
+        self._sleeve_pass = 0  # straighten="sleeve": passes so far (alternates the side of saddle vertices)
+        self._sleeve_turn = 0  # and how often a closed loop of members got a moved anchor
         self.initialize(curve)
 
     # --------------------------------------------------------------------------------------------
@@ -891,7 +893,6 @@ class _Run:
         """
         m = self.mesh
         first_cp = self.pts[0]
-        self._sleeve_pass = getattr(self, "_sleeve_pass", -1) + 1
 
         def portals_of(k):
             cp = self.pts[k]
@@ -924,7 +925,7 @@ class _Run:
             r = next((k for k in range(len(self.pts)) if portals_of(k) is None), None)
             if r is None:
                 forced = True
-                self._sleeve_turn = getattr(self, "_sleeve_turn", 0) + 1
+                self._sleeve_turn += 1
                 r = (self._sleeve_turn * (len(self.pts) // 3 + 1)) % len(self.pts)
             self.pts = self.pts[r:] + self.pts[:r]
         i = 1 if forced else 0
@@ -964,6 +965,7 @@ class _Run:
             k = next((k for k, cp in enumerate(self.pts) if cp is first_cp), None)
             if k:
                 self.pts = self.pts[k:] + self.pts[:k]
+        self._sleeve_pass += 1
 
     def _run_candidates(self, a, edges, owner, b):
         """Replacement paths for a run, best first: the compiled shortest path with vertex releases
