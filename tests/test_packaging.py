@@ -23,7 +23,7 @@ def wheel(tmp_path_factory):
         "wheel",
         "--no-deps",
         "--no-build-isolation",
-        "-q",
+        "-v",
         "-w",
         str(out),
         str(ROOT),
@@ -32,10 +32,28 @@ def wheel(tmp_path_factory):
     if proc.returncode != 0:
         pytest.fail(f"building the wheel failed:\n{proc.stderr}")
     (whl,) = out.glob("meshlines-*.whl")
-    return whl
+    return whl, proc.stdout + proc.stderr
+
+
+def test_build_log_has_no_setuptools_warnings(wheel):
+    """The packages configuration is complete: setuptools warns about nothing (the log was ~90 lines of
+    'Package ... is absent from the packages configuration' before the data folders were listed)."""
+    _, log = wheel
+    assert "building wheel" in log.lower()  # the verbose log is really the backend's
+    for marker in ("BuildBackendWarning", "SetuptoolsDeprecationWarning", "is absent from the", "!!"):
+        assert marker not in log, [line for line in log.splitlines() if marker in line][:3]
+
+
+def test_wheel_ships_data_configs_and_type_marker(wheel):
+    names = zipfile.ZipFile(wheel[0]).namelist()
+    assert "meshlines/py.typed" in names
+    assert "meshlines/data/table1_paper.csv" in names
+    configs = {Path(n).name for n in names if n.startswith("meshlines/studies/configs/")}
+    assert {p.name for p in (ROOT / "studies" / "configs").glob("*.toml")} == configs
 
 
 def test_wheel_has_one_top_level_package(wheel):
+    wheel, _ = wheel
     names = zipfile.ZipFile(wheel).namelist()
     tops = {n.split("/")[0] for n in names}
     assert tops == {"meshlines", f"{wheel.name.split('-')[0]}-{wheel.name.split('-')[1]}.dist-info"}
@@ -46,6 +64,7 @@ def test_wheel_has_one_top_level_package(wheel):
 
 
 def test_regular_install_imports_from_site_packages(wheel, tmp_path):
+    wheel, _ = wheel
     target = tmp_path / "site"
     subprocess.run(
         [sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target), str(wheel)],
