@@ -12,9 +12,8 @@ from functools import cached_property
 from pathlib import Path
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.sparse import csgraph
 
+from ._components import connected_components
 from ._validation import MeshError, check_mesh_arrays
 
 __all__ = ["Mesh", "OneRing", "require_manifold"]
@@ -46,17 +45,63 @@ class OneRing:
         return self.spokes.index(w)
 
 
-def _check_scale(V, name):
-    """Refuse coordinates whose squared lengths overflow or underflow double precision."""
-    big = float(np.abs(V).max())
-    if big > 1e150:
+# The accepted numeric range (see ``_check_scale``). The kernels hold products of up to four lengths (the Max
+# 1999 normal weights 1/(|e1|^2 |e2|^2)) and of up to four inverse lengths (products of curvature derivatives,
+# about 1/length^2 each), and compare them with absolute guards of 1e-300, some as ``x > 1e-12 * scale + 1e-300``
+# (meshlines._kernels, meshlines.diffgeo). With every edge length in [MIN_EDGE_LENGTH, MAX_EDGE_LENGTH] those
+# products stay above 1e-292 and below 1e292 (the inverse ones above 1e-284), so every guard stays at least
+# 1e4 below the quantity it protects and nothing overflows or becomes subnormal: the results do not depend on
+# the scale. tests/reliability/test_numeric_range.py checks it at 1e-70, 1, 1e70 and at both limits, where
+# the first differences appear about 10x beyond them (ridges: longest edge near 7e72; every line method:
+# shortest edge near 1e-75). Coordinates are bounded separately (their squares must not overflow).
+MAX_COORDINATE = 1e75
+MIN_EDGE_LENGTH = 1e-73
+MAX_EDGE_LENGTH = 1e71
+
+
+def _edge_length_range(V, F, chunk=1 << 20):
+    """``(smallest non-zero, largest)`` length of the face edges, in chunks of faces (bounded memory)."""
+    lo2, hi2 = np.inf, 0.0
+    for s in range(0, F.shape[0], chunk):
+        f = F[s : s + chunk]
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            d = V[f[:, b]] - V[f[:, a]]
+            l2 = np.einsum("ij,ij->i", d, d)
+            hi2 = max(hi2, float(l2.max()))
+            nz = l2[l2 > 0]
+            if nz.size:
+                lo2 = min(lo2, float(nz.min()))
+    return float(np.sqrt(lo2)), float(np.sqrt(hi2))
+
+
+def _check_scale(V, F, referenced, name):
+    """Refuse a mesh outside the numeric range in which every kernel's arithmetic holds.
+
+    Coordinates must be at most :data:`MAX_COORDINATE` (1e75) in magnitude and every edge of non-zero length
+    between :data:`MIN_EDGE_LENGTH` (1e-73) and :data:`MAX_EDGE_LENGTH` (1e71) long; inside that range the
+    results do not depend on the scale (the comment above the constants gives the argument,
+    ``tests/reliability/test_numeric_range.py`` the check). Refusals are one-line ``ValueError``s that name
+    the limit.
+    """
+    big = float(np.abs(V if referenced.all() else V[referenced]).max())
+    if big > MAX_COORDINATE:
         raise ValueError(
-            f"{name}.V: coordinates up to {big:.3g} overflow squared lengths; rescale the mesh (e.g. to unit size)"
+            f"{name}.V: coordinates up to {big:.3g} in magnitude; meshlines computes reliably only up to "
+            f"{MAX_COORDINATE:.0e} (their squares and products of lengths would overflow); rescale or recentre the mesh"
         )
-    extent = float((V.max(axis=0) - V.min(axis=0)).max())
-    if 0 < extent < 1e-150 or (extent == 0 and V.shape[0] > 1):
+    lo, hi = _edge_length_range(V, F)
+    if hi > MAX_EDGE_LENGTH:
         raise ValueError(
-            f"{name}.V: the mesh extent {extent:.3g} underflows squared lengths; rescale the mesh (e.g. to unit size)"
+            f"{name}.V: an edge of length {hi:.3g}; meshlines computes reliably only with edges up to "
+            f"{MAX_EDGE_LENGTH:.0e} (curvature derivatives would underflow); rescale the mesh (e.g. to unit size)"
+        )
+    if not np.isfinite(lo):
+        raise ValueError(f"{name}.V: every edge has zero length (all vertices of the faces coincide)")
+    if lo < MIN_EDGE_LENGTH:
+        raise ValueError(
+            f"{name}.V: an edge of length {lo:.3g}; meshlines computes reliably only with edges of at least "
+            f"{MIN_EDGE_LENGTH:.0e} (products of four lengths would underflow); rescale the mesh (e.g. to unit "
+            "size) or remove the near-zero edges"
         )
 
 
@@ -141,7 +186,7 @@ class Mesh:
         self.name = name or "mesh"
         self._one_rings = {}
         self._cache = {}  # per-mesh caches of derived data (edge unfoldings, k-ring radii ...)
-        _check_scale(V[self.is_referenced], self.name)
+        _check_scale(V, F, self.is_referenced, self.name)
         if not allow_degenerate:
             self._check_degenerate()
         if not allow_nonmanifold:
@@ -349,8 +394,7 @@ class Mesh:
             cols.append(3 * f2 + k2)
         rows = np.concatenate(rows)
         cols = np.concatenate(cols)
-        G = sp.coo_matrix((np.ones(rows.size), (rows, cols)), shape=(3 * m, 3 * m))
-        _, label = csgraph.connected_components(G, directed=False)
+        label = connected_components(3 * m, rows, cols)
         corner_vertex = F.ravel()
         # number of distinct corner components per vertex
         pairs = np.unique(np.stack([corner_vertex, label], axis=1), axis=0)
@@ -502,14 +546,17 @@ class Mesh:
         E = self.edges
         w = self.edge_lengths
         n = self.n_vertices
+        import scipy.sparse as sp
+
         A = sp.coo_matrix((np.r_[w, w], (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])), shape=(n, n))
         return A.tocsr()
 
     @cached_property
     def components(self):
         """(n,) int label of the connected component of each vertex (unreferenced vertices get -1)."""
-        n_comp, labels = csgraph.connected_components(self.vertex_adjacency, directed=False)
-        labels = labels.astype(np.int64)
+        E = self.edges
+        labels = connected_components(self.n_vertices, E[:, 0], E[:, 1])
+        n_comp = self.n_vertices  # the labels are vertex ids (NumPy) or 0..c-1 (SciPy)
         labels[~self.is_referenced] = -1
         # renumber the referenced components 0..c-1 in order of first appearance
         ref = labels[labels >= 0]
