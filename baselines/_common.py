@@ -7,6 +7,8 @@ import numbers
 import numpy as np
 
 # the shared input checks of every smoother live in the kernel; the baselines use them under these names
+from meshlines.curve_cleanup import clean_curve
+from meshlines.curve_cleanup import clean_points as clean_hairpins
 from meshlines.initial_curves import curve_on_mesh as check_curve
 from meshlines.mesh import require_manifold as check_mesh
 from meshlines.surface_curve import CurveError, SurfaceCurve
@@ -14,7 +16,23 @@ from meshlines.surface_curve import CurveError, SurfaceCurve
 from ._result import BaselineResult, LazyInfo
 from ._trace import chain_kinds, clean_points
 
-__all__ = ["check_mesh", "check_curve", "check_weight", "finish", "resample_polyline", "distance_tol"]
+__all__ = [
+    "check_mesh",
+    "check_curve",
+    "check_weight",
+    "clean_input",
+    "finish",
+    "resample_polyline",
+    "distance_tol",
+]
+
+
+def clean_input(curve):
+    """The curve a baseline smooths: ``curve`` without zero-width hairpins and sub-tolerance segments
+    (:func:`meshlines.curve_cleanup.clean_curve`; a retraced spur of a Dijkstra curve carries no shape, and
+    smoothing across it would keep it), and the clean-up's summary for ``info["input_cleanup"]``."""
+    work, rep = clean_curve(curve)
+    return work, rep.as_dict()
 
 
 def check_weight(value, *, name, positive=False):
@@ -66,6 +84,10 @@ def _hausdorff(initial, curve, tol):
 def finish(mesh, initial, chain, *, params, info, seconds, closed, tol=None, distance=None):
     """Clean ``chain``, put back the exact end points of an open curve, validate, and build the result.
 
+    The clean-up removes consecutive duplicates, redundant face points, and every zero-width hairpin and
+    sub-tolerance segment (:func:`meshlines.curve_cleanup.clean_points`, summarised in ``info["cleanup"]``),
+    so no baseline returns a curve that reverses onto itself.
+
     ``info["distance"]`` is the Hausdorff distance to the initial curve, sampled with ``tol`` (default
     :func:`distance_tol`). It is computed on first access (``info`` is a :class:`LazyInfo`), so callers that
     never read it do not pay for it; ``distance`` passes a value the caller has already computed for this
@@ -75,12 +97,21 @@ def finish(mesh, initial, chain, *, params, info, seconds, closed, tol=None, dis
         chain[0] = initial.points[0]
         chain[-1] = initial.points[-1]
     chain = clean_points(mesh, chain, closed=closed)
+    if len(chain) >= 2:
+        chain, rep = clean_hairpins(mesh, chain, closed=closed)
+        cleanup = rep.as_dict()
+    else:
+        cleanup = None
     if closed and len(chain) < 3:
         raise CurveError(
             f"curve: the closed result collapsed to {len(chain)} point(s) (a contractible loop shrank away)"
         )
     curve = SurfaceCurve(mesh, chain, closed=closed)
     info = dict(info)
+    if cleanup is not None:
+        info["cleanup"] = cleanup
+    info.setdefault("status", "ok")
+    info.setdefault("status_reason", "")
     info["n_points"] = len(curve)
     info.update({f"n_{k}_points": v for k, v in chain_kinds(curve.points).items()})
     tol = distance_tol(mesh) if tol is None else tol

@@ -13,8 +13,12 @@ module joins consecutive points by a walk across the faces in between:
 * **subdivision.** If the walk fails (it passes Q without reaching Q's faces, hits the boundary, or the chord
   is parallel to the normal), the chord is split at the projection of its midpoint (when a projector is given)
   and both halves are traced, to a fixed depth.
-* **vertex fallback.** If that fails too, P and Q are joined through the nearest vertices of their faces and a
-  Dijkstra edge path; this always succeeds on a connected mesh, so the output is always a valid curve.
+* **strip fallback.** If that fails too, the faces of P and Q are joined by a shortest path in the dual graph
+  (face centroids, searched within a few chord lengths), and P and Q by the shortest path through that strip of
+  triangles (the funnel algorithm of :func:`meshlines.sleeve.strip_shortest_path`): a locally straight path,
+  so it does not wander along mesh edges that other parts of the curve use.
+* **vertex fallback.** If no such strip exists, P and Q are joined through the nearest vertices of their faces
+  and a Dijkstra edge path; this always succeeds on a connected mesh, so the output is always a valid curve.
 
 :func:`clean_points` then removes what the joining leaves behind: consecutive duplicates, interior face points
 whose neighbours already share a triangle (the input samples), and back-and-forth spikes ``x, y, x``.
@@ -131,6 +135,70 @@ def _vertex_fallback(mesh, sp, P, sq, Q):
     return [SurfacePoint.vertex(v) for v in path]
 
 
+def _dual_graph(mesh):
+    """Face adjacency across interior edges, weighted by centroid distance (memoised per mesh)."""
+    hit = mesh._cache.get("trace_dual_graph")
+    if hit is None:
+        import scipy.sparse as sps
+
+        ef = mesh.edge_faces
+        inner = np.flatnonzero((ef[:, 0] >= 0) & (ef[:, 1] >= 0))
+        C = mesh.V[mesh.F].mean(axis=1)
+        f0, f1 = ef[inner, 0], ef[inner, 1]
+        w = np.linalg.norm(C[f0] - C[f1], axis=1) + 1e-300
+        n = mesh.n_faces
+        G = sps.coo_matrix((np.r_[w, w], (np.r_[f0, f1], np.r_[f1, f0])), shape=(n, n)).tocsr()
+        hit = (G, mesh.edges[inner], f0, f1)
+        mesh._cache["trace_dual_graph"] = hit
+    return hit
+
+
+def _strip_fallback(mesh, sp, P, sq, Q):
+    """Shortest path from sp to sq through a strip of faces found in the dual graph, or None."""
+    from scipy.sparse import csgraph
+
+    from meshlines.sleeve import strip_shortest_path
+
+    G, _, _, _ = _dual_graph(mesh)
+    src = sorted(point_faces(mesh, sp))
+    dst = set(point_faces(mesh, sq))
+    if not src or not dst:
+        return None
+    limit = 4.0 * float(np.linalg.norm(Q - P)) + 4.0 * mesh.mean_edge_length
+    dist, pred, origin = csgraph.dijkstra(
+        G, indices=src, min_only=True, return_predecessors=True, limit=limit
+    )
+    goal = min(dst, key=lambda f: dist[f])
+    if not np.isfinite(dist[goal]):
+        return None
+    faces = [int(goal)]
+    while pred[faces[-1]] >= 0:
+        faces.append(int(pred[faces[-1]]))
+    faces.reverse()
+    edges = []
+    for f, g in zip(faces[:-1], faces[1:], strict=True):
+        common = sorted(set(mesh.F[f].tolist()) & set(mesh.F[g].tolist()))
+        if len(common) != 2:
+            return None
+        edges.append(tuple(common))
+    if not edges:
+        return None
+    try:
+        crossing = strip_shortest_path(mesh, sp, edges, sq)
+    except (ValueError, ZeroDivisionError):  # pragma: no cover - a degenerate strip
+        return None
+    if crossing is None:
+        return None
+    out = []
+    for x in crossing:
+        if x != sp and x != sq and (not out or out[-1] != x):
+            out.append(x)
+    chain = [sp] + out + [sq]
+    if all(_shares(mesh, a, b) or a == b for a, b in zip(chain[:-1], chain[1:], strict=True)):
+        return out
+    return None
+
+
 def _trace_pair(mesh, sp, P, sq, Q, normal, locate, depth, stats):
     if sp == sq or _shares(mesh, sp, sq):
         return [sq]
@@ -138,10 +206,18 @@ def _trace_pair(mesh, sp, P, sq, Q, normal, locate, depth, stats):
     if mid is not None:
         stats["walked"] += 1
         return mid + [sq]
+    strip = _strip_fallback(mesh, sp, P, sq, Q)
+    if strip is not None:
+        stats["strip"] += 1
+        return strip + [sq]
     if locate is not None and depth > 0:
-        pts, pos = locate(0.5 * (P + Q))
+        mid_x = 0.5 * (P + Q)
+        pts, pos = locate(mid_x)
         sm, M = pts[0], pos[0]
-        if sm != sp and sm != sq:
+        # a foot point further from the chord's midpoint than half the chord is on another sheet of the
+        # surface (the chord cuts through a thin part): do not subdivide there
+        near = float(np.linalg.norm(M - mid_x)) <= 0.5 * float(np.linalg.norm(Q - P))
+        if near and sm != sp and sm != sq:
             stats["subdivided"] += 1
             left = _trace_pair(mesh, sp, P, sm, M, normal, locate, depth - 1, stats)
             right = _trace_pair(mesh, sm, M, sq, Q, normal, locate, depth - 1, stats)
@@ -175,13 +251,13 @@ def trace_points(mesh, points, positions, *, closed=False, normal=None, locate=N
     -------
     (list of SurfacePoint, dict)
         The chain (for a closed curve the first point is not repeated; it still needs
-        :func:`clean_points`), and counts ``walked``, ``subdivided``, ``fallback``.
+        :func:`clean_points`), and counts ``walked``, ``strip``, ``subdivided``, ``fallback``.
     """
     pts = list(points)
     X = np.asarray(positions, dtype=float)
     if normal is not None:
         normal = np.asarray(normal, dtype=float)
-    stats = {"walked": 0, "subdivided": 0, "fallback": 0}
+    stats = {"walked": 0, "strip": 0, "subdivided": 0, "fallback": 0}
     out = [pts[0]]
     n = len(pts)
     for i in range(n if closed else n - 1):

@@ -59,7 +59,7 @@ from meshlines._validation import check_choice, check_in_range, check_int
 from meshlines.mesh import Mesh
 from meshlines.surface_curve import EDGE, VERTEX, SurfacePoint
 
-from ._common import check_curve, check_mesh, check_weight, distance_tol, finish
+from ._common import check_curve, check_mesh, check_weight, clean_input, distance_tol, finish
 from ._deps import import_igl, import_nlopt
 from ._planar import PlanarLocator
 from ._trace import trace_points
@@ -511,7 +511,8 @@ class BSplineLSCMFitter:
                 raise ValueError("a, b: matched mode with match_knob='scale' needs a > 0 or b > 0")
             if match_knob == "beta" and b == 0:
                 raise ValueError("b: matched mode with match_knob='beta' needs b > 0")
-        curve = check_curve(mesh, curve, closed=closed)
+        initial = check_curve(mesh, curve, closed=closed)
+        curve, input_cleanup = clean_input(initial)
         closed = curve.closed
         M = len(curve)
         if n_control is None:
@@ -542,6 +543,7 @@ class BSplineLSCMFitter:
             return chain, dict(n_samples=n_s, n_clamped=n_cl, trace=stats)
 
         info = dict(
+            input_cleanup=input_cleanup,
             M=M,
             m=n_control,
             patch_faces=int(patch.faces.size),
@@ -555,7 +557,13 @@ class BSplineLSCMFitter:
             chain, extra = run(a * M, b * M)
             info.update(a=a, b=b, alpha=a * M, beta=b * M, **extra)
             return finish(
-                mesh, curve, chain, params=params, info=info, seconds=time.perf_counter() - tic, closed=closed
+                mesh,
+                initial,
+                chain,
+                params=params,
+                info=info,
+                seconds=time.perf_counter() - tic,
+                closed=closed,
             )
 
         # ---- matched mode ----
@@ -575,7 +583,9 @@ class BSplineLSCMFitter:
             if x not in memo:
                 wa, wb = weights(x)
                 chain, extra = run(wa * M, wb * M)
-                res = finish(mesh, curve, chain, params=params, info={}, seconds=0.0, closed=closed, tol=tol)
+                res = finish(
+                    mesh, initial, chain, params=params, info={}, seconds=0.0, closed=closed, tol=tol
+                )
                 d = res.info["distance"]  # computed here (info is lazy)
                 memo[x] = (d, chain, extra)
             return memo[x][0]

@@ -27,7 +27,7 @@ import numpy as np
 from meshlines._validation import check_int
 from meshlines.surface_curve import VERTEX, CurveError, SurfacePoint, point_faces
 
-from ._common import check_curve, check_mesh, finish
+from ._common import check_curve, check_mesh, clean_input, finish
 from ._deps import import_potpourri3d
 from ._trace import snap_edge_point, trace_points
 
@@ -114,7 +114,8 @@ class EdgeFlipStraightener:
         mesh = self.mesh
         if max_iterations is not None:
             max_iterations = check_int(max_iterations, name="max_iterations", minimum=1)
-        curve = check_curve(mesh, curve, closed=closed)
+        initial = check_curve(mesh, curve, closed=closed)
+        curve, input_cleanup = clean_input(initial)
         closed = curve.closed
         bad = [i for i, p in enumerate(curve.points) if p.kind != VERTEX]
         if bad:
@@ -147,10 +148,15 @@ class EdgeFlipStraightener:
         X = np.array([p.position(mesh.V) for p in pts])
         chain, stats = trace_points(mesh, pts, X, closed=closed)
         info = dict(
-            n_polyline=len(P), n_snapped_far=far, max_snap_error=float(err), trace=stats, setup_seconds=setup
+            input_cleanup=input_cleanup,
+            n_polyline=len(P),
+            n_snapped_far=far,
+            max_snap_error=float(err),
+            trace=stats,
+            setup_seconds=setup,
         )
         return finish(
-            mesh, curve, chain, params=params, info=info, seconds=time.perf_counter() - tic, closed=closed
+            mesh, initial, chain, params=params, info=info, seconds=time.perf_counter() - tic, closed=closed
         )
 
     # ------------------------------------------------------------------------------------------------

@@ -9,7 +9,10 @@ curves keep their two end points; closed curves move every point. The points are
 points (no resampling), so the method is the textbook umbrella-operator smoother the source's method refines
 ("an iterative Laplacian smoothing with a careful construction of the linear operator", Sec. 3.2.10).
 
-Projection (``projection``): ``"aabb"`` (default) queries a CGAL AABB tree over all faces; ``"local"``
+Projection (``projection``): ``"aabb"`` (default) queries a CGAL AABB tree over all faces, except that a
+foot point further from the point's previous position than its move plus one mean edge length (a jump to
+another sheet of the surface, e.g. from a leg to the belly) is replaced by the local projection
+(``info["n_sheet_jumps"]`` counts them); ``"local"``
 searches only the faces within ``search_rings`` rings of the faces holding the point before the move (numpy,
 no CGAL needed; on strongly folded surfaces it can differ from the global closest point).
 
@@ -30,15 +33,18 @@ import time
 import numpy as np
 
 from meshlines._validation import check_choice, check_in_range, check_int
+from meshlines.curve_cleanup import clean_points as clean_hairpins
+from meshlines.metrics.self_intersections import count_self_intersections
+from meshlines.surface_curve import SurfaceCurve
 
-from ._common import check_curve, check_mesh, finish
+from ._common import check_curve, check_mesh, clean_input, finish
 from ._project import (
     SurfaceProjector,
     barycentric,
     closest_points_on_triangles,
     surface_point_from_barycentric,
 )
-from ._trace import trace_points
+from ._trace import clean_points, trace_points
 
 __all__ = ["LaplacianSmoother", "laplacian_smooth", "Laplacian"]
 
@@ -73,6 +79,13 @@ class LaplacianSmoother:
     def __init__(self, mesh):
         self.mesh = check_mesh(mesh, what="the Laplacian baseline")
         self._projector = None
+        self._locals = {}
+
+    def _local(self, rings):
+        hit = self._locals.get(rings)
+        if hit is None:
+            hit = self._locals[rings] = _LocalProjector(self.mesh, rings)
+        return hit
 
     @property
     def projector(self):
@@ -99,8 +112,11 @@ class LaplacianSmoother:
         Returns
         -------
         BaselineResult
-            ``info``: ``iterations``, ``max_move`` (largest point move in the last step, in mean edge
-            lengths), ``trace`` (walk statistics), ``distance``, ``setup_seconds``.
+            ``info``: ``iterations``, ``iterations_used`` (fewer when later iterates touched or crossed
+            themselves more often than the input: then ``status`` is ``"degraded"`` and ``status_reason``
+            says so), ``max_move`` (largest point move in the last step, in mean edge lengths), ``trace``
+            (walk statistics), ``input_cleanup`` and ``cleanup`` (hairpins removed), ``distance``,
+            ``setup_seconds``.
         """
         tic = time.perf_counter()
         mesh = self.mesh
@@ -108,7 +124,8 @@ class LaplacianSmoother:
         iterations = check_int(iterations, name="iterations", minimum=1)
         projection = check_choice(projection, PROJECTIONS, name="projection")
         search_rings = check_int(search_rings, name="search_rings", minimum=1)
-        curve = check_curve(mesh, curve, closed=closed)
+        initial = check_curve(mesh, curve, closed=closed)
+        curve, input_cleanup = clean_input(initial)
         closed = curve.closed
         params = dict(lam=lam, iterations=iterations, projection=projection, search_rings=search_rings)
         t0 = time.perf_counter()
@@ -125,7 +142,9 @@ class LaplacianSmoother:
         if not closed:
             free[0] = free[-1] = False
         max_move = 0.0
+        n_jumps = 0
         h = mesh.mean_edge_length
+        states = [(list(pts), X.copy())]
         for _ in range(iterations):
             prev = np.roll(X, 1, axis=0)
             nxt = np.roll(X, -1, axis=0)
@@ -133,6 +152,19 @@ class LaplacianSmoother:
             Y[~free] = X[~free]
             if projection == "aabb":
                 new_pts, new_X = locate(Y[free])
+                # a foot point far from where the point was (further than its move plus an edge length) is
+                # on another sheet of the surface (a leg next to the belly): project it locally instead
+                prev_X = X[free]
+                jump = np.linalg.norm(new_X - prev_X, axis=1) > np.linalg.norm(Y[free] - prev_X, axis=1) + h
+                if jump.any():
+                    fi = np.flatnonzero(free)
+                    loc_pts, loc_X = self._local(search_rings).locate(Y[fi[jump]], [pts[i] for i in fi[jump]])
+                    new_pts = list(new_pts)
+                    for k2, j2 in enumerate(np.flatnonzero(jump)):
+                        new_pts[j2] = loc_pts[k2]
+                    new_X = np.array(new_X, dtype=float)
+                    new_X[jump] = loc_X
+                    n_jumps += int(jump.sum())
             else:
                 new_pts, new_X = locate(Y[free], [p for p, f in zip(pts, free) if f])
             k = 0
@@ -143,15 +175,58 @@ class LaplacianSmoother:
             Xn[free] = new_X
             max_move = float(np.max(np.linalg.norm(Xn - X, axis=1))) / h
             X = Xn
+            states.append((list(pts), X.copy()))
 
-        if not closed:
-            pts[0], pts[-1] = curve.points[0], curve.points[-1]
         glob = self.projector.locate if projection == "aabb" else None
-        chain, stats = trace_points(mesh, pts, X, closed=closed, locate=glob)
-        info = dict(iterations=iterations, max_move=max_move, trace=stats, setup_seconds=setup)
-        return finish(
-            mesh, curve, chain, params=params, info=info, seconds=time.perf_counter() - tic, closed=closed
+
+        def chain_of(k):
+            pk, Xk = states[k]
+            pk = list(pk)
+            if not closed:
+                pk[0], pk[-1] = curve.points[0], curve.points[-1]
+            return trace_points(mesh, pk, Xk, closed=closed, locate=glob)
+
+        chain, stats = chain_of(iterations)
+        used, status, status_reason = iterations, "ok", ""
+        # umbrella steps can pull two arms of a curve onto one saddle vertex or across each other: keep
+        # the last iterate that touches itself no more often than the input did
+        si0 = count_self_intersections(curve)
+        if _self_contacts(mesh, chain, closed) > si0:
+            lo, hi = 0, iterations  # lo: no more contacts than the input (the input itself), hi: more
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                if _self_contacts(mesh, chain_of(mid)[0], closed) > si0:
+                    hi = mid
+                else:
+                    lo = mid
+            used = lo
+            chain, stats = chain_of(lo)
+            status = "degraded"
+            status_reason = (
+                f"stopped after {lo} of {iterations} iterations: iteration {hi} made the curve touch or "
+                f"cross itself ({si0} contacts in the input)"
+            )
+        info = dict(
+            input_cleanup=input_cleanup,
+            status=status,
+            status_reason=status_reason,
+            iterations_used=used,
+            iterations=iterations,
+            max_move=max_move,
+            trace=stats,
+            setup_seconds=setup,
         )
+        return finish(
+            mesh, initial, chain, params=params, info=info, seconds=time.perf_counter() - tic, closed=closed
+        )
+
+
+def _self_contacts(mesh, chain, closed):
+    """Self-intersections of the cleaned chain (as :func:`finish` will clean it)."""
+    pts, _ = clean_hairpins(mesh, clean_points(mesh, chain, closed=closed), closed=closed)
+    if len(pts) < (3 if closed else 2):
+        return 0
+    return count_self_intersections(SurfaceCurve(mesh, pts, closed=closed))
 
 
 class _LocalProjector:

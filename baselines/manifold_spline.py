@@ -43,7 +43,7 @@ import scipy.sparse as sp
 
 from meshlines._validation import check_choice, check_in_range, check_int
 
-from ._common import check_curve, check_mesh, check_weight, finish, resample_polyline
+from ._common import check_curve, check_mesh, check_weight, clean_input, finish, resample_polyline
 from ._deps import import_nlopt
 from ._project import SurfaceProjector
 from ._trace import trace_points
@@ -194,7 +194,8 @@ class ManifoldSplineSolver:
         max_iter = check_int(max_iter, name="max_iter", minimum=1)
         tol = check_in_range(tol, 0.0, None, name="tol", lo_open=True)
         patience = check_int(patience, name="patience", minimum=1)
-        curve = check_curve(mesh, curve, closed=closed)
+        initial = check_curve(mesh, curve, closed=closed)
+        curve, input_cleanup = clean_input(initial)
         closed = curve.closed
         params = dict(
             w_len=w_len,
@@ -322,6 +323,7 @@ class ManifoldSplineSolver:
             pos[0], pos[-1] = curve.positions[0], curve.positions[-1]
         chain, stats = trace_points(mesh, pts, pos, closed=closed, locate=proj.locate)
         info = dict(
+            input_cleanup=input_cleanup,
             n_samples=N,
             iterations=it,
             reason=reason,
@@ -333,7 +335,7 @@ class ManifoldSplineSolver:
             setup_seconds=setup,
         )
         return finish(
-            mesh, curve, chain, params=params, info=info, seconds=time.perf_counter() - tic, closed=closed
+            mesh, initial, chain, params=params, info=info, seconds=time.perf_counter() - tic, closed=closed
         )
 
 

@@ -89,16 +89,19 @@ def test_traced_sine_has_the_curvature_of_the_sine():
     assert np.max(np.abs(Q[:, 1] - 0.3 * np.sin(np.pi * Q[:, 0]))) < 1e-5
 
 
-def test_trace_falls_back_to_an_edge_path_when_the_walk_cannot_succeed():
-    # an L-shaped domain: the straight segment between the two arms leaves the mesh
+def test_trace_falls_back_to_the_strip_shortest_path_when_the_walk_cannot_succeed():
+    # an L-shaped domain: the straight segment between the two arms leaves the mesh; the fallback is the
+    # shortest path inside the domain, (1, 4) -> the reflex corner (2, 2) -> (4, 1), of length 2 sqrt(5)
     V, F = grid(4)
     keep = [f for f in range(len(F)) if not (V[F[f]][:, 0].min() >= 2 and V[F[f]][:, 1].min() >= 2)]
     m = Mesh(V, F[keep])
     a, b = SurfacePoint.vertex(4 * 5 + 1), SurfacePoint.vertex(1 * 5 + 4)  # (1, 4) and (4, 1)
     chain, stats = trace_points(m, [a, b], [V[21], V[9]], normal=(0, 0, 1))
     c = SurfaceCurve(m, clean_points(m, chain))  # valid despite the hole in the way
-    assert stats["fallback"] == 1
+    assert stats["strip"] == 1 and stats["fallback"] == 0
     assert c.points[0] == a and c.points[-1] == b
+    assert SurfacePoint.vertex(2 * 5 + 2) in c.points
+    assert c.length == pytest.approx(2 * np.sqrt(5.0), rel=1e-12)
 
 
 def test_clean_points_removes_redundant_face_points_and_spikes():
