@@ -19,9 +19,15 @@ publishes its entries through the entry-point group ``meshlines.lines`` and
     [project.entry-points."meshlines.lines"]
     parabolic = "my_package.parabolic:ParabolicLines"
 
+Run it as ``python examples/lines/plot_add_your_own_method.py [FIGURE.png]``: it prints what it found and
+saves the figure (default ``parabolic_lines.png`` in the current folder).
+
 This example adds *parabolic lines*, the zero set of the Gaussian curvature ``K = κ1 κ2`` where the surface
 changes from convex to saddle-shaped, and runs it on a torus: they are the top and bottom circles of the tube.
 """
+
+import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -96,3 +102,10 @@ ax.add_collection3d(Line3DCollection(lines.positions, colors="crimson", linewidt
 ax.set_box_aspect((1, 1, 0.35))
 ax.set_axis_off()
 ax.set_title("Parabolic lines (K = 0) of a torus")
+
+# %%
+# Save the figure (the first command-line argument names the file).
+
+out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("parabolic_lines.png")
+fig.savefig(out, dpi=100, bbox_inches="tight")
+print(f"figure saved to {out}")

@@ -1,0 +1,102 @@
+"""The documentation site builds with warnings as errors, and the section numbers the code cites exist.
+
+The build runs Sphinx (numpydoc API pages, MyST pages, the sphinx-gallery of ``examples/``) in a child
+process on a copy of ``docs/``, so nothing is written into the source tree.
+"""
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+PAGES = {"method": DOCS / "method.md", "feature-lines": DOCS / "feature-lines.md"}
+# a citation such as ``docs/method.md`` §2.3(b)–(d) or docs/feature-lines.md §4.4 and §4.9
+CITATION = re.compile(r"docs/(method|feature-lines)\.md`*((?:(?:\s*(?:§|,|and|–|-)\s*)+\d+(?:\.\d+)*)+)")
+
+
+def _section_numbers(page):
+    """The numbers of the page's headings: '## 2.3 Geometric kernels' -> '2.3'."""
+    nums = set()
+    for line in page.read_text(encoding="utf-8").splitlines():
+        m = re.match(r"#{2,4}\s+(\d+(?:\.\d+)*)\.?\s", line)
+        if m:
+            nums.add(m.group(1))
+    return nums
+
+
+def _cited_sections():
+    """(file, page, number) for every section the code, the TOML files and the docs cite."""
+    out = []
+    for path in ROOT.rglob("*"):
+        if path.suffix not in {".py", ".toml", ".md"} or not path.is_file():
+            continue
+        rel = path.relative_to(ROOT)
+        if rel.parts[0] in {".venv", "build", "out", "results"} or "auto_examples" in rel.parts:
+            continue
+        text = path.read_text(encoding="utf-8", errors="replace")
+        for m in CITATION.finditer(text):
+            for num in re.findall(r"\d+(?:\.\d+)*", m.group(2)):
+                out.append((str(rel), m.group(1), num))
+    return out
+
+
+def test_cited_sections_exist():
+    numbers = {name: _section_numbers(page) for name, page in PAGES.items()}
+    assert {"1.1", "2.3", "2.10", "3.1", "5.2"} <= numbers["method"]
+    assert {"1.3", "3.6", "4.1", "4.9"} <= numbers["feature-lines"]
+    cited = _cited_sections()
+    missing = [(f, page, num) for f, page, num in cited if num not in numbers[page]]
+    assert not missing, f"citations of sections that do not exist: {missing[:20]}"
+
+
+def test_citation_pattern_reads_ranges_and_lists():
+    text = (
+        "see ``docs/method.md`` §2.3(b)–(d) and docs/feature-lines.md §4.4 and §4.9, docs/method.md §3.2–3.3"
+    )
+    found = [(m.group(1), re.findall(r"\d+(?:\.\d+)*", m.group(2))) for m in CITATION.finditer(text)]
+    assert found == [("method", ["2.3"]), ("feature-lines", ["4.4", "4.9"]), ("method", ["3.2", "3.3"])]
+
+
+@pytest.mark.slow
+def test_sphinx_build_warnings_as_errors(tmp_path):
+    pytest.importorskip("sphinx", reason="the documentation tools are in the dev extra")
+    pytest.importorskip("numpydoc", reason="the documentation tools are in the dev extra")
+    pytest.importorskip("sphinx_gallery", reason="the documentation tools are in the dev extra")
+    pytest.importorskip("myst_parser", reason="the documentation tools are in the dev extra")
+    src = tmp_path / "src"
+    shutil.copytree(
+        DOCS, src, ignore=shutil.ignore_patterns("_build", "auto_examples", "sg_execution_times.rst")
+    )
+    out = tmp_path / "html"
+    figures = tmp_path / "figures"
+    env = dict(
+        os.environ,
+        MESHLINES_DOCS_ROOT=str(ROOT),
+        MESHLINES_GALLERY_OUT=str(figures),
+        MPLBACKEND="Agg",
+        VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow",
+    )
+    cmd = [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html", str(src), str(out)]
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, f"sphinx-build failed:\n{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}"
+    for page in ["index", "method", "feature-lines", "reconstruction", "api/methods", "api/kernel"]:
+        assert (out / f"{page}.html").is_file(), page
+    api = (out / "api" / "methods.html").read_text(encoding="utf-8")
+    assert 'id="meshlines.methods.smooth_curve"' in api and 'id="meshlines.methods.CurveSmoother"' in api
+    # plain-text absolute values in docstrings render as written, not as substitutions
+    assert "|κ" in (out / "api" / "methods.html").read_text(encoding="utf-8")
+    method = (out / "method.html").read_text(encoding="utf-8")
+    assert 'id="23-geometric-kernels"' in method  # the GitHub-style anchors of the numbered sections
+    example = out / "auto_examples" / "lines" / "plot_add_your_own_method.html"
+    html = example.read_text(encoding="utf-8")
+    assert "sphx_glr_plot_add_your_own_method_001.png" in html  # the figure was captured
+    assert "max distance to the exact circles" in html  # the printed output of the run
+    assert (out / "_images" / "sphx_glr_plot_add_your_own_method_001.png").stat().st_size > 10_000
+    saved = figures / "plot_add_your_own_method.png"
+    assert saved.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"  # the script saved its figure where told
