@@ -13,13 +13,23 @@ compiled geometry library; the tests compare the path lengths with libigl's ``di
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from scipy.sparse import csgraph
 
 from ._validation import check_int
 from .surface_curve import CurveError, SurfaceCurve, SurfacePoint
 
-__all__ = ["dijkstra_path", "dijkstra_curve", "plane_cut_curve", "snap_polyline", "curve_on_mesh"]
+__all__ = [
+    "dijkstra_path",
+    "dijkstra_curve",
+    "find_hairpins",
+    "HairpinWarning",
+    "plane_cut_curve",
+    "snap_polyline",
+    "curve_on_mesh",
+]
 
 
 def _check_vertex(mesh, v, name):
@@ -60,7 +70,82 @@ def dijkstra_path(mesh, source, target):
     return path[::-1]
 
 
-def dijkstra_curve(mesh, control_vertices, *, closed=False):
+class HairpinWarning(UserWarning):
+    """:func:`dijkstra_curve` pruned a retraced spur (a leg that runs back along the previous one)."""
+
+
+HAIRPINS = ("prune", "keep")
+
+
+def find_hairpins(points, *, closed=False):
+    """Hairpins of a point sequence: tips ``i`` whose two neighbours coincide (``p[i-1] == p[i+1]``).
+
+    At such a tip the curve turns back on itself (|κ| = π, zero width). The *depth* of a hairpin is the
+    number of edges the curve retraces: the largest r with ``p[i-j] == p[i+j]`` for j = 1..r.
+
+    Parameters
+    ----------
+    points : sequence
+        Vertex ids or :class:`SurfacePoint` objects (anything comparable with ``==``).
+    closed : bool, optional
+        Whether the sequence is a closed loop (indices wrap).
+
+    Returns
+    -------
+    list of (int, int)
+        ``(tip index, depth)`` per hairpin, by tip index.
+
+    Examples
+    --------
+    >>> find_hairpins([0, 1, 2, 3, 2, 1, 5])
+    [(3, 2)]
+    """
+    p = list(points)
+    n = len(p)
+    out = []
+    for i in range(n) if closed else range(1, n - 1):
+        r = 0
+        while 2 * (r + 1) < n + (0 if closed else 1):
+            j = r + 1
+            a, b = i - j, i + j
+            if not closed and (a < 0 or b >= n):
+                break
+            if p[a % n] != p[b % n]:
+                break
+            r = j
+        if r:
+            out.append((i, r))
+    return out
+
+
+def _prune_spurs(path, picks, closed):
+    """Remove every retraced spur of a vertex path: the excursion to the tip and back is cut, the curve
+    turns where the legs part. ``picks`` is a list of (control index, path index). Returns the new path,
+    the surviving picks and one (tip control index or None, lost control indices, turn vertex, depth) per
+    spur."""
+    path = list(path)
+    tags = [-1] * len(path)  # control index of each path position (-1: not a pick)
+    for c, k in picks:
+        tags[k] = c
+    spurs = []
+    while len(path) >= (3 if closed else 2):
+        found = find_hairpins(path, closed=closed)
+        if not found:
+            break
+        i, r = found[0]
+        n = len(path)
+        keep, twin = (i - r) % n, (i + r) % n  # the same vertex: where the legs part
+        if tags[keep] < 0 and tags[twin] >= 0:
+            tags[keep] = tags[twin]
+        drop = {(i + d) % n for d in range(-r + 1, r + 1)}
+        lost = sorted(tags[k] for k in drop if tags[k] >= 0 and k not in (twin, i))
+        spurs.append((tags[i] if tags[i] >= 0 else None, lost, int(path[keep]), r))
+        path = [v for k, v in enumerate(path) if k not in drop]
+        tags = [c for k, c in enumerate(tags) if k not in drop]
+    return path, [(c, k) for k, c in enumerate(tags) if c >= 0], spurs
+
+
+def dijkstra_curve(mesh, control_vertices, *, closed=False, hairpins="prune"):
     """Join control vertices by Dijkstra shortest edge paths into a surface curve of vertex points.
 
     Parameters
@@ -70,11 +155,20 @@ def dijkstra_curve(mesh, control_vertices, *, closed=False):
         At least two vertex ids (three for a closed curve); consecutive ones must differ.
     closed : bool, optional
         Also join the last control vertex back to the first.
+    hairpins : {"prune", "keep"}, optional
+        A leg that starts by running back along the previous one makes a *hairpin*: a zero-width
+        excursion to the pick and back, where a point's two neighbours coincide and |κ| = π.
+        ``"prune"`` (default) cuts every such spur back to the vertex where the two legs part, so the
+        curve no longer reaches that pick, and warns (:class:`HairpinWarning`) naming the pick.
+        ``"keep"`` returns the raw joined path.
 
     Returns
     -------
     SurfaceCurve
-        Vertex points only; junction vertices appear once.
+        Vertex points only; junction vertices appear once. ``curve.picks`` holds the curve indices of the
+        control vertices still on the curve; ``curve.hairpins`` reports ``found`` (``(tip index, depth)``
+        per hairpin of the raw path, see :func:`find_hairpins`) and ``pruned`` (one dict per pruned spur:
+        the control index of its tip pick or None, the vertex where the curve now turns, the depth).
 
     Raises
     ------
@@ -103,21 +197,52 @@ def dijkstra_curve(mesh, control_vertices, *, closed=False):
         raise ValueError(f"control_vertices: need at least {need} vertices, got {len(cv)}")
     for i, v in enumerate(cv):
         _check_vertex(mesh, v, f"control_vertices[{i}]")
+    if hairpins not in HAIRPINS:
+        raise ValueError(f"hairpins: unknown option {hairpins!r}; expected one of {', '.join(HAIRPINS)}")
     legs = list(zip(cv[:-1], cv[1:])) + ([(cv[-1], cv[0])] if closed else [])
     path = [cv[0]]
+    picks = [(0, 0)]
     for i, (a, b) in enumerate(legs):
         if a == b:
             raise ValueError(f"control_vertices[{i}] and its successor are the same vertex {a}")
         leg = dijkstra_path(mesh, a, b)
         path.extend(leg[1:])
+        if i + 1 < len(cv):
+            picks.append((i + 1, len(path) - 1))
     if closed:
         path = path[:-1]
-    if len(set(path)) != len(path):
-        # a path that revisits a vertex is legal as a surface curve only if no two neighbours coincide
-        pass
+    found = find_hairpins(path, closed=closed)
+    pruned = []
+    if found and hairpins == "prune":
+        path, picks, spurs = _prune_spurs(path, picks, closed)
+        for tag, lost, turn, depth in spurs:
+            pruned.append(
+                dict(
+                    control_index=tag,
+                    pick=None if tag is None else cv[tag],
+                    lost=[cv[c] for c in lost],
+                    turn=turn,
+                    depth=depth,
+                )
+            )
+        what = "; ".join(
+            (f"pick {d['pick']}" if d["pick"] is not None else "a spur")
+            + f" (retraced {d['depth']} edge(s); the curve now turns at vertex {d['turn']}"
+            + (f", picks {d['lost']} are off the curve)" if d["lost"] else ")")
+            for d in pruned
+        )
+        warnings.warn(
+            f"dijkstra_curve: pruned retraced leg(s): {what}; pass hairpins='keep' for the raw path",
+            HairpinWarning,
+            stacklevel=2,
+        )
     if len(path) < need or (not closed and len(path) < 3):
         raise ValueError(f"control_vertices: the joined path has only {len(path)} points; need at least 3")
-    return SurfaceCurve(mesh, [SurfacePoint.vertex(v) for v in path], closed=closed)
+    curve = SurfaceCurve(
+        mesh, [SurfacePoint.vertex(v) for v in path], closed=closed, picks=sorted(k for _, k in picks)
+    )
+    curve.hairpins = dict(found=found, pruned=pruned)
+    return curve
 
 
 def snap_polyline(mesh, polyline, *, closed=False):

@@ -136,6 +136,9 @@ class SurfaceCurve:
         At least two points; consecutive points must differ and lie in a common closed triangle.
     closed : bool, optional
         Whether the last point connects back to the first (do not repeat the first point).
+    picks : sequence of int, optional
+        Indices of the points that are user picks (control vertices); :func:`dijkstra_curve` sets them and
+        ``pinned="picks"`` of the smoother keeps them fixed. Carried through :meth:`to_json`.
 
     Raises
     ------
@@ -152,10 +155,17 @@ class SurfaceCurve:
     1.414214
     """
 
-    def __init__(self, mesh, points, *, closed=False, validate=True):
+    def __init__(self, mesh, points, *, closed=False, validate=True, picks=None):
         self.mesh = mesh
         self.points = tuple(points)
         self.closed = bool(closed)
+        self.picks = None
+        if picks is not None:
+            idx = [int(k) for k in picks]
+            if any(k < 0 or k >= len(self.points) for k in idx):
+                raise CurveError(f"picks: indices must lie in [0, {len(self.points)}), got {idx}")
+            self.picks = tuple(idx)
+        self.hairpins = None  # set by dijkstra_curve: what it found and pruned
         if validate:
             self._validate()
 
@@ -248,9 +258,13 @@ class SurfaceCurve:
             "points": [p.to_dict() for p in self.points],
             "positions": self.positions.tolist(),
         }
+        if self.picks is not None:
+            doc["picks"] = list(self.picks)
         if meta:
             doc["meta"] = meta
-        text = json.dumps(doc, indent=1)
+        from ._json import dumps
+
+        text = dumps(doc, indent=1)  # strict JSON: NaN in the metadata becomes null
         if path is not None:
             Path(path).write_text(text)
         return text
@@ -279,7 +293,13 @@ class SurfaceCurve:
         if nf is not None and nf != mesh.n_faces:
             raise CurveError(f"curve JSON: written for a mesh with {nf} faces, this mesh has {mesh.n_faces}")
         pts = [SurfacePoint.from_dict(d) for d in doc["points"]]
-        return cls(mesh, pts, closed=bool(doc.get("closed", False)))
+        picks = doc.get("picks")
+        if picks is not None and (
+            not isinstance(picks, list)
+            or not all(isinstance(k, int) and not isinstance(k, bool) for k in picks)
+        ):
+            raise CurveError("curve JSON: 'picks' must be a list of integer point indices")
+        return cls(mesh, pts, closed=bool(doc.get("closed", False)), picks=picks)
 
     def to_vtk(self, path):
         """Write the curve as a legacy ASCII VTK polyline (no VTK installation needed)."""

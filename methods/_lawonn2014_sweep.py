@@ -1478,9 +1478,11 @@ def _redundant(M, Pi, Pf, n, closed, i):
 
 
 @_hot
-def _try_delete(M, Pi, Pf, St, Sf, closed, i, Wk, Sc, err):
+def _try_delete(M, prm, Pi, Pf, St, Sf, closed, i, Wk, Sc, err):
     """_Run.try_delete."""
     n = St[S_N]
+    if not _tau_test(prm, _kap_at(M, Pi, Pf, n, closed, i, err), Pf[i, KD], 0.0, _FALSE, 2 * math.pi):
+        return False
     before = _window_sum(M, Pi, Pf, n, closed, i, Pi[i : i + 1], Pf[i : i + 1], _1, *Wk, err)
     after = _window_sum(M, Pi, Pf, n, closed, i, Sc[14], Sc[15], _0, *Wk, err)
     if not _accept(Sf, before, after):
@@ -1538,6 +1540,46 @@ def _merge_duplicates(Pi, Pf, St, closed):
             St[S_MERGES] += 1
             continue
         i += 1
+
+
+@_hot
+def _remove_hairpins(M, prm, Pi, Pf, St, closed, err):
+    """(H2b) _Run._remove_hairpins."""
+    i = _0
+    while True:
+        n = St[S_N]
+        if n < (5 if closed else 3) or i >= n:
+            return
+        if (not closed and (i == 0 or i == n - 1)) or Pi[i, FIX]:
+            i += 1
+            continue
+        a = (i - 1) % n
+        b = (i + 1) % n
+        if not _same(Pi, Pf, a, Pi, Pf, b) or not _tau_test(
+            prm, _kap_at(M, Pi, Pf, n, closed, i, err), Pf[i, KD], 0.0, _FALSE, 2 * math.pi
+        ):
+            i += 1
+            continue
+        kd = Pf[a, KD] + Pf[i, KD] + Pf[b, KD]
+        # _merge_into(keep=a, [b]): T first max, origin of it, fixed any; then κ_d of all three
+        if Pf[b, TT] > Pf[a, TT]:
+            Pf[a, OX] = Pf[b, OX]
+            Pf[a, OY] = Pf[b, OY]
+            Pf[a, OZ] = Pf[b, OZ]
+            Pf[a, TT] = Pf[b, TT]
+        if Pi[b, FIX]:
+            Pi[a, FIX] = 1
+        Pf[a, KD] = kd
+        if b > i:
+            n = _delete(Pi, Pf, n, b)
+            n = _delete(Pi, Pf, n, i)
+        else:
+            n = _delete(Pi, Pf, n, i)
+            n = _delete(Pi, Pf, n, b)
+        St[S_N] = n
+        St[S_DELS] += 1
+        St[S_MERGES] += 1
+        i = max(min(a, n - 1) - 1, 0)
 
 
 @_hot
@@ -1661,13 +1703,13 @@ def _merge_fans(M, prm, Pi, Pf, St, Sf, closed, Wk, Sc, Stale, err, grow):
 
 
 @_hot
-def _remove_redundant(M, Pi, Pf, St, Sf, closed, Wk, Sc, err):
+def _remove_redundant(M, prm, Pi, Pf, St, Sf, closed, Wk, Sc, err):
     """(H4) _Run._remove_redundant."""
     i = _0
     while i < St[S_N]:
         n = St[S_N]
         if not Pi[i, FIX] and _redundant(M, Pi, Pf, n, closed, i):
-            if _try_delete(M, Pi, Pf, St, Sf, closed, i, Wk, Sc, err):
+            if _try_delete(M, prm, Pi, Pf, St, Sf, closed, i, Wk, Sc, err):
                 i = max(i - 1, 0)
                 continue
         i += 1
@@ -1817,7 +1859,7 @@ def run(M, prm, Pi, Pf, St, Sf, it0, it1, H):
                         i += 1
                         continue
                     if _redundant(M, Pi, Pf, n, closed, i):
-                        if _try_delete(M, Pi, Pf, St, Sf, closed, i, Wk, Sc, err):
+                        if _try_delete(M, prm, Pi, Pf, St, Sf, closed, i, Wk, Sc, err):
                             i = max(i - 1, 0)
                             continue
                     # relocatePoint
@@ -1852,12 +1894,13 @@ def run(M, prm, Pi, Pf, St, Sf, it0, it1, H):
                 # handleCriticalVertices
                 _snap(M, Pi, Pf, St[S_N])
                 _merge_duplicates(Pi, Pf, St, closed)
+                _remove_hairpins(M, prm, Pi, Pf, St, closed, err)
                 if not _merge_fans(M, prm, Pi, Pf, St, Sf, closed, Wk, Sc, Stale, err, grow):
                     need_room = True
                     break
                 if err[0]:
                     break
-                _remove_redundant(M, Pi, Pf, St, Sf, closed, Wk, Sc, err)
+                _remove_redundant(M, prm, Pi, Pf, St, Sf, closed, Wk, Sc, err)
                 if not _validate(M, Pi, Pf, St[S_N], closed):
                     err[0] = 1
                 if err[0]:
@@ -1960,8 +2003,10 @@ def allowable_radii(indptr, indices, V, src, X, k):
 
 
 @_jit
-def initial_state(M, Pi, Pf, n, closed, t, desired):
-    """_Run.initialize on the arrays (point kinds, weights and radii set): origins, fixed end points, κ⁰,
+def initial_state(M, Pi, Pf, n, closed, t, desired, pin):
+    """``pin[i]`` = 1 holds point i (``pinned=``) like an end point.
+
+    _Run.initialize on the arrays (point kinds, weights and radii set): origins, fixed end points, κ⁰,
     K0 and the desired curvatures (per point t·|κ⁰_i|, uniform t·K0/N_free; length-weighted ones are set at
     the start of every iteration). Returns K0, or NaN where the reference would raise."""
     err = np.zeros(1, np.int64)
@@ -1975,6 +2020,9 @@ def initial_state(M, Pi, Pf, n, closed, t, desired):
     if not closed:
         Pi[0, FIX] = 1
         Pi[n - 1, FIX] = 1
+    for i in range(n):
+        if pin[i]:
+            Pi[i, FIX] = 1
     kap = np.empty(n)
     K0 = 0.0
     for i in range(n):

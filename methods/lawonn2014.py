@@ -248,6 +248,8 @@ class SmoothingResult:
         The parameters used.
     seconds : float
         Wall time of the smoothing loop (without the per-mesh precomputation).
+    fixed : (N,) ndarray of bool
+        Which final points were held (end points of an open curve, ``pinned`` points).
     """
 
     curve: SurfaceCurve
@@ -263,11 +265,21 @@ class SmoothingResult:
     max_local_increase: float = 0.0
     params: dict = field(default_factory=dict)
     seconds: float = 0.0
+    fixed: np.ndarray = None
 
     @property
     def ratio(self):
         """K / K0 (NaN when K0 = 0)."""
         return self.K / self.K0 if self.K0 > 0 else float("nan")
+
+    @property
+    def geodesic_gap(self):
+        """Local-optimality certificate of the result as a geodesic with its fixed points held
+        (:func:`meshlines.metrics.geodesic_gap`): ``.gap`` in radians (0 = locally shortest), ``.worst``,
+        ``.certified`` (gap ≤ 1e-6 rad). Meaningful for t = 0, τ = 0."""
+        from meshlines.metrics import geodesic_gap
+
+        return geodesic_gap(self.curve, fixed=self.fixed)
 
 
 class CurveSmoother:
@@ -334,6 +346,7 @@ class CurveSmoother:
         lemma2_shortcut=True,
         patience=3,
         straighten="none",
+        pinned=None,
         callback=None,
     ):
         """Smooth ``curve`` (a :class:`SurfaceCurve`, or control vertex ids joined by Dijkstra paths).
@@ -348,8 +361,11 @@ class CurveSmoother:
             Tolerance τ of the relocation test (0.1 = 10 %).
         iterations : int >= 1
             Maximum number of smoothing iterations n.
-        rings : int >= 1
-            k of the allowable region (k-ring radius of each original vertex).
+        rings : int >= 1 or None
+            k of the allowable region (k-ring radius of each original vertex). ``None``: no allowable
+            region, every point may go anywhere (use it with t = 0 and ``straighten="sleeve"`` to reach the
+            geodesic; with a region the t = 0 result is the curve the region lets through, and
+            :attr:`SmoothingResult.geodesic_gap` says how far that is from a geodesic).
         desired, tau_mode, step, region, order, target_band : str
             Reconstruction choices, see the module documentation.
         damping : float in (0, 1]
@@ -376,6 +392,12 @@ class CurveSmoother:
             ``"sleeve"`` accelerates t = 0 on long curves: before each sweep, every run of free edge points
             whose desired curvature is zero jumps to the shortest path through its triangle strip (see the
             module documentation). ``"none"`` (default) is the method as published.
+        pinned : None, "picks" or sequence of int, optional
+            Points held fixed besides the end points of an open curve (the paper's setting, ``None``, the
+            default). ``"picks"``: the curve's control vertices (``curve.picks``, set by
+            :func:`~meshlines.initial_curves.dijkstra_curve`), for contours drawn through landmarks; a
+            sequence: those curve point indices. A pinned point is never moved, split, merged away or
+            deleted, so the result passes through it.
         callback : callable, optional
             Called as ``callback(iteration, curve)`` with a validated :class:`SurfaceCurve` after every
             completed iteration (for live displays and invariant checks).
@@ -388,7 +410,7 @@ class CurveSmoother:
         t = check_in_range(t, 0.0, 1.0, name="t")
         tau = check_in_range(tau, 0.0, None, name="tau")
         iterations = check_int(iterations, name="iterations", minimum=1)
-        rings = check_int(rings, name="rings", minimum=1)
+        rings = None if rings is None else check_int(rings, name="rings", minimum=1)
         desired = check_choice(desired, DESIRED, name="desired")
         tau_mode = check_choice(tau_mode, TAU_MODES, name="tau_mode")
         step = check_choice(step, STEPS, name="step")
@@ -404,6 +426,7 @@ class CurveSmoother:
         patience = check_int(patience, name="patience", minimum=1)
         straighten = check_choice(straighten, STRAIGHTEN, name="straighten")
         curve = curve_on_mesh(m, curve, closed=closed)
+        pinned = _check_pinned(pinned, curve)
         params = dict(
             t=t,
             tau=tau,
@@ -422,6 +445,7 @@ class CurveSmoother:
             patience=patience,
             lemma2_shortcut=lemma2_shortcut,
             straighten=straighten,
+            pinned=pinned,
         )
         if callback is not None and not callable(callback):
             raise TypeError(f"callback: expected a callable, got {type(callback).__name__}")
@@ -505,6 +529,8 @@ class CurveSmoother:
     def _fill_radius_cache(self, points, rings):
         """Compute the allowable radii of all ``points`` not yet cached in one compiled breadth-first pass
         (the same values as :meth:`allowable_radius`, which then finds them in the cache)."""
+        if rings is None:
+            return  # no allowable region: allowable_radius answers inf without a search
         todo = list(
             {sp for sp in points if (sp, rings) not in self._radius_cache and sp.kind in (VERTEX, EDGE)}
         )
@@ -526,6 +552,8 @@ class CurveSmoother:
 
     def allowable_radius(self, sp, rings):
         """computeAllowableRegion for one initial point: max distance to the vertices of its k-ring."""
+        if rings is None:
+            return math.inf
         key = (sp, rings)
         r = self._radius_cache.get(key)
         if r is None:
@@ -538,6 +566,33 @@ class CurveSmoother:
             r = float(np.max(np.linalg.norm(m.V[ring] - x, axis=1)))
             self._radius_cache[key] = r
         return r
+
+
+def _check_pinned(pinned, curve):
+    """The curve indices ``pinned=`` names, validated, as a sorted tuple."""
+    if pinned is None:
+        return ()
+    if isinstance(pinned, str):
+        if pinned != "picks":
+            raise ValueError(f"pinned: unknown option {pinned!r}; expected None, 'picks' or point indices")
+        if curve.picks is None:
+            raise ValueError(
+                "pinned='picks': this curve has no picks (curves from dijkstra_curve or a curve JSON with "
+                "'picks' have them); pass the point indices instead"
+            )
+        return tuple(sorted(set(curve.picks)))
+    try:
+        idx = [int(k) for k in pinned]
+    except (TypeError, ValueError) as e:
+        raise TypeError(
+            f"pinned: expected None, 'picks' or a sequence of point indices, got {pinned!r}"
+        ) from e
+    if any(not float(k).is_integer() for k in pinned):
+        raise TypeError(f"pinned: point indices must be integers, got {list(pinned)}")
+    bad = [k for k in idx if not 0 <= k < len(curve)]
+    if bad:
+        raise ValueError(f"pinned: point indices {bad} out of range [0, {len(curve)})")
+    return tuple(sorted(set(idx)))
 
 
 def smooth_curve(mesh, curve, **params):
@@ -608,6 +663,8 @@ class _Run:
             pts.append(_CP(sp, x, self.solver.allowable_radius(sp, p["rings"]), 0.0))
         if not self.closed:
             pts[0].fixed = pts[-1].fixed = True
+        for k in p["pinned"]:
+            pts[k].fixed = True
         self.pts = pts
         kappa0 = [abs(k) for k in self.curvatures()]
         self.K0 = float(sum(kappa0))
@@ -1131,6 +1188,10 @@ class _Run:
         return bool(fa & fb & fi) and self.pts[a].sp != self.pts[b].sp
 
     def try_delete(self, i):
+        # a point is deleted only when it wants to move (its |κ| fails the τ test): at t = 1, or wherever a
+        # point already meets its target, the redundancy rule must not change the curve
+        if not self.tau_test(self.abs_kappa_at(i), self.pts[i].kd):
+            return False
         before, after = self.local_change(i, [])
         if not self.accept(before, after):
             return False
@@ -1427,6 +1488,7 @@ class _Run:
     def handle_critical_vertices(self):
         self._snap()  # H1
         self._merge_duplicates()  # H2
+        self._remove_hairpins()  # H2b
         self._merge_fans()  # H3
         self._remove_redundant()  # H4
         self._validate()  # H5
@@ -1464,6 +1526,35 @@ class _Run:
                 self.stats["merges"] += 1
                 continue
             i += 1
+
+    def _remove_hairpins(self):
+        """(H2b) A zero-width hairpin p_{i-1} = p_{i+1} (|κ_i| = π, the curve retraces itself) is removed:
+        the tip p_i is deleted and p_{i+1} merged into p_{i-1}, which takes the tip's κ_d as well.
+
+        Only a free tip that fails its τ test is removed (so t = 1 stays the identity), and never below the
+        minimum point count; a fixed tip (an end point or a pinned pick) keeps its hairpin."""
+        i = 0
+        while True:
+            pts = self.pts
+            n = len(pts)
+            if n < (5 if self.closed else 3) or i >= n:
+                return
+            if (not self.closed and (i == 0 or i == n - 1)) or pts[i].fixed:
+                i += 1
+                continue
+            a, b = (i - 1) % n, (i + 1) % n
+            if pts[a].sp != pts[b].sp or not self.tau_test(self.abs_kappa_at(i), pts[i].kd):
+                i += 1
+                continue
+            keep, tip, drop = pts[a], pts[i], pts[b]
+            kd = keep.kd + tip.kd + drop.kd
+            self._merge_into(keep, [drop])
+            keep.kd = kd
+            for j in sorted((i, b), reverse=True):
+                del pts[j]
+            self.stats["deletions"] += 1
+            self.stats["merges"] += 1
+            i = max(min(a, len(pts) - 1) - 1, 0)  # the merged point's own neighbours may now coincide
 
     def _merge_fans(self):
         """(H3) runs of edge points around one vertex v are replaced by v if that is shorter and no worse."""
@@ -1604,6 +1695,7 @@ class _Run:
             max_local_increase=self.max_local_increase,
             params=dict(self.p),
             seconds=seconds,
+            fixed=np.array([cp.fixed for cp in self.pts], bool),
         )
 
 
@@ -1694,8 +1786,12 @@ class _CompiledRun:
                 a, b = sp.verts
                 Pi[i, :4] = (_sweep.EDGE, a, b, m.edge_id(a, b))
                 Pf[i, :2] = sp.weights
-            Pf[i, _sweep.TT] = radius[(sp, rings)]
-        K0 = _sweep.initial_state(self.M, Pi, Pf, n, self.closed, p["t"], _sweep.DESIRED_CODES[p["desired"]])
+            Pf[i, _sweep.TT] = math.inf if rings is None else radius[(sp, rings)]
+        pin = np.zeros(n, np.int64)
+        pin[list(p["pinned"])] = 1
+        K0 = _sweep.initial_state(
+            self.M, Pi, Pf, n, self.closed, p["t"], _sweep.DESIRED_CODES[p["desired"]], pin
+        )
         if not np.isfinite(K0):
             return False
         self.K0 = float(K0)
@@ -1781,6 +1877,7 @@ class _CompiledRun:
             max_local_increase=self.max_local_increase,
             params=dict(self.p),
             seconds=seconds,
+            fixed=self.Pi[:n, _sweep.FIX].astype(bool),
         )
 
 

@@ -16,6 +16,7 @@ returns Python floats (or small arrays / named tuples where documented). The def
 :func:`length_ratio`                   L'/L0
 :func:`max_relative_displacement`      max_i ‖x_i − o_i‖ / T_i for the allowable region (§2.6)
 :func:`count_self_intersections`       number of touching or crossing pairs of non-adjacent segments
+:func:`geodesic_gap`                   local-optimality certificate as a geodesic (0 = locally shortest)
 :func:`curvature_error`                max / mean / RMS / relative RMS error of a per-vertex field
 :func:`line_precision_recall`          length-weighted precision / recall / F1 of a line set at a tolerance
 :func:`line_chamfer_distance`          mean of the two directed mean distances between line sets
@@ -33,6 +34,7 @@ from .curvature_error import CurvatureErrorStats, curvature_error
 from .curve_distances import mean_distance, rms_distance
 from .displacement import max_relative_displacement
 from .distance_percent import distance_percent, distance_percent_by_group
+from .geodesic_gap import GeodesicGap, geodesic_gap
 from .hausdorff import directed_hausdorff_distance, hausdorff_distance
 from .length_ratio import length_ratio
 from .line_sets import (
@@ -63,6 +65,8 @@ __all__ = [
     "length_ratio",
     "max_relative_displacement",
     "count_self_intersections",
+    "geodesic_gap",
+    "GeodesicGap",
     "curvature_error",
     "CurvatureErrorStats",
     "line_precision_recall",

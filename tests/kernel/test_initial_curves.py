@@ -47,7 +47,7 @@ def bumpy(flat_grid):
 @pytest.mark.parametrize("closed", [False, True])
 def test_dijkstra_curve_is_concatenated_shortest_paths(bumpy, closed):
     ctrl = [14, 100, 150, 60]
-    c = dijkstra_curve(bumpy, ctrl, closed=closed)
+    c = dijkstra_curve(bumpy, ctrl, closed=closed, hairpins="keep")  # the raw joined path
     ids = _vertex_ids(c)
     _assert_edge_path(bumpy, ids, closed)
     assert c.closed is closed
@@ -278,3 +278,51 @@ def test_plane_cut_errors(icosphere):
     with pytest.raises(ValueError, match="seed: expected a finite 3-vector"):
         plane_cut_curve(m, [0, 0, 0], [0, 0, 1], seed=[0, 0])
     assert issubclass(CurveError, ValueError)
+
+
+# ------------------------------------------------------------------------------------------------------------
+# hairpins: legs that retrace the previous one
+
+
+def test_find_hairpins_depth_and_wrap():
+    from meshlines.initial_curves import find_hairpins
+
+    assert find_hairpins([0, 1, 2, 3, 2, 1, 5]) == [(3, 2)]
+    assert find_hairpins([0, 1, 2, 3]) == []
+    # a closed loop: the tip at index 0 wraps round
+    assert find_hairpins([7, 1, 2, 3, 1], closed=True) == [(0, 1)]
+    # ends of an open path are never tips
+    assert find_hairpins([1, 2, 1]) == [(1, 1)]
+
+
+def test_retraced_leg_is_pruned_back_to_where_the_legs_part(flat_grid):
+    """On a 7 x 7 vertex grid the legs 0 -> 3 and 3 -> 1 run along row 0 and back: the spur
+    1 -> 2 -> 3 -> 2 -> 1 is cut back to vertex 1, where the legs part (the pick 3 is off the curve)."""
+    from meshlines.initial_curves import HairpinWarning, find_hairpins
+
+    V, F = flat_grid(6, 1.0, diagonal="alternate")
+    m = Mesh(V, F)
+    raw = dijkstra_curve(m, [0, 3, 1, 43], hairpins="keep")
+    ids = _vertex_ids(raw)
+    assert ids[:6] == [0, 1, 2, 3, 2, 1] and raw.hairpins["found"] == [(3, 2)]
+    with pytest.warns(
+        HairpinWarning, match=r"pick 3 \(retraced 2 edge\(s\); the curve now turns at vertex 1"
+    ):
+        c = dijkstra_curve(m, [0, 3, 1, 43])
+    assert find_hairpins(c.points) == []
+    assert _vertex_ids(c) == [0] + ids[5:]
+    assert c.length == pytest.approx(raw.length - 4.0, rel=1e-12)  # two unit edges out and back
+    # the surviving picks are recorded by curve index; the pruned one is reported
+    assert [_vertex_ids(c)[k] for k in c.picks] == [0, 1, 43]
+    assert c.hairpins["pruned"][0]["pick"] == 3 and c.hairpins["pruned"][0]["depth"] == 2
+    with pytest.raises(ValueError, match="hairpins: unknown option"):
+        dijkstra_curve(m, [0, 3, 1], hairpins="drop")
+
+
+def test_picks_survive_json(tmp_path, flat_grid):
+    V, F = flat_grid(6, 1.0, diagonal="alternate")
+    m = Mesh(V, F)
+    c = dijkstra_curve(m, [0, 15, 35])
+    assert [_vertex_ids(c)[k] for k in c.picks] == [0, 15, 35]
+    back = SurfaceCurve.from_json(m, c.to_json())
+    assert back.picks == c.picks
