@@ -31,9 +31,11 @@ Scale-normalised thresholds
 Thresholds with units are given as dimensionless numbers times a power of a length ``L`` returned by
 :func:`length_scale`: ``"bbox"`` (the bounding-box diagonal, default of the methods), ``"edge"`` (the mean
 edge length), ``"feature_size"`` (rtsc's ``min(0.01 / P10(|κ|), 0.05 · r)``, with ``P10`` the 10th percentile
-of ``|k1|, |k2|`` over *all* vertices, deterministic, and ``r`` half the bounding-box diagonal), or a positive
-number. A curvature threshold ``t`` means ``t / L``, a threshold on curvature derivatives ``t / L²``. Line
-integrals of a curvature are dimensionless and need no normalisation.
+of ``|k1|, |k2|`` over *all* vertices, deterministic, and ``r`` half the bounding-box diagonal), ``"rtsc"``
+(:func:`rtsc_feature_size`: the same formula with rtsc 1.6's own sampling of 500 vertices and the radius of the
+smallest enclosing sphere, for comparisons with rtsc), or a positive number. A curvature threshold ``t``
+means ``t / L``, a threshold on curvature derivatives ``t / L²``.
+Line integrals of a curvature are dimensionless and need no normalisation.
 
 Examples
 --------
@@ -74,11 +76,13 @@ __all__ = [
     "zero_crossings_unsigned",
     "mesh_edge_lines",
     "length_scale",
+    "rtsc_feature_size",
+    "bounding_sphere",
     "near_boundary",
     "SCALES",
 ]
 
-SCALES = ("bbox", "edge", "feature_size")
+SCALES = ("bbox", "edge", "feature_size", "rtsc")
 _FORMAT = "meshlines.lineset/1"
 
 
@@ -150,9 +154,11 @@ def length_scale(mesh, scale="bbox"):
     Parameters
     ----------
     mesh : Mesh
-    scale : {'bbox', 'edge', 'feature_size'} or float, optional
+    scale : {'bbox', 'edge', 'feature_size', 'rtsc'} or float, optional
         ``"bbox"``: bounding-box diagonal; ``"edge"``: mean edge length; ``"feature_size"``: rtsc's feature
-        size (deterministic variant, see the module docstring); a positive number is returned unchanged.
+        size (deterministic variant over all vertices, see the module docstring); ``"rtsc"``: rtsc 1.6's
+        feature size with its own sampling (:func:`rtsc_feature_size`); a positive number is returned
+        unchanged.
 
     Returns
     -------
@@ -179,6 +185,8 @@ def length_scale(mesh, scale="bbox"):
         return diag
     if scale == "edge":
         return float(mesh.mean_edge_length)
+    if scale == "rtsc":
+        return rtsc_feature_size(mesh)
     from .diffgeo import DiffGeo
 
     p10 = mesh._cache.get("curvature_p10")  # per mesh: every view-dependent call asks for it
@@ -190,6 +198,115 @@ def length_scale(mesh, scale="bbox"):
     fs = 0.05 * 0.5 * diag
     if p10 > 0:
         fs = min(0.01 / p10, fs)
+    return fs
+
+
+def bounding_sphere(points):
+    """The smallest sphere enclosing ``points``: ``(centre (3,), radius)``.
+
+    Welzl's randomised algorithm (move-to-front, a fixed seed, so the result is deterministic) on the vertices
+    of the convex hull; rtsc scales its feature size by this radius (trimesh2's ``need_bsphere`` computes
+    the same minimal sphere).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> c, r = bounding_sphere(np.array([[0, 0, 0], [2, 0, 0], [1, 0.5, 0], [1, 0, 0.2]], float))
+    >>> np.round(c, 9).tolist(), round(r, 9)
+    ([1.0, 0.0, 0.0], 1.0)
+    """
+    P = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    if P.shape[0] == 0:
+        raise ValueError("points: at least one point is needed")
+    P = np.unique(P, axis=0)
+    if P.shape[0] > 4:
+        try:
+            from scipy.spatial import ConvexHull
+
+            P = P[np.unique(ConvexHull(P).simplices)]
+        except Exception:  # coplanar or degenerate point sets: all points
+            pass
+    P = P[np.random.default_rng(20040000).permutation(P.shape[0])]
+
+    def ball(R):
+        if not R:
+            return np.zeros(3), -1.0
+        A = np.asarray(R)
+        if len(R) == 1:
+            return A[0], 0.0
+        # the circumcentre of the support points, in their affine hull
+        Q = A[1:] - A[0]
+        M = Q @ Q.T
+        rhs = 0.5 * np.einsum("ij,ij->i", Q, Q)
+        try:
+            lam = np.linalg.solve(M, rhs)
+        except np.linalg.LinAlgError:
+            lam = np.linalg.lstsq(M, rhs, rcond=None)[0]
+        c = A[0] + lam @ Q
+        return c, float(np.linalg.norm(A[0] - c))
+
+    def welzl(n, R):
+        c, r = ball(R)
+        if len(R) == 4:
+            return c, r
+        for i in range(n):
+            p = P[i]
+            if r < 0 or np.linalg.norm(p - c) > r * (1 + 1e-12) + 1e-300:
+                c, r = welzl(i, R + [p])
+        return c, r
+
+    # iterative outer loop (the recursion depth is at most 4 below it)
+    c, r = P[0], 0.0
+    for i in range(1, P.shape[0]):
+        if np.linalg.norm(P[i] - c) > r * (1 + 1e-12):
+            c, r = welzl(i, [P[i]])
+    return np.asarray(c, dtype=np.float64), float(r)
+
+
+def rtsc_feature_size(mesh):
+    """rtsc 1.6's feature size of ``mesh`` (``rtsc.cc: compute_feature_size``), reproduced rule by rule.
+
+    * 500 sample vertices (all ``n`` if fewer), drawn with rtsc's generator: the 32-bit linear congruential
+      sequence ``r ← 1664525 r + 1013904223 (mod 2³²)`` from ``r = 0``, vertex ``r mod n``; both ``|k1|``
+      and ``|k2|`` of each sample go into one list;
+    * the element of rank ``⌊0.1 · len⌋`` of that list (a 10th percentile without interpolation);
+    * ``min(0.01 / that, 0.05 · r)`` with ``r`` the radius of the smallest enclosing sphere
+      (:func:`bounding_sphere` of the referenced vertices).
+
+    Curvatures are this package's (:class:`~meshlines.diffgeo.DiffGeo`), which agree with trimesh2's once
+    normals and areas are aligned. Cached per mesh. rtsc is GPL: the rules are paraphrased, not copied.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> from meshlines.testing import icosphere
+    >>> round(rtsc_feature_size(icosphere(3)), 2)  # |κ| = 1 on the unit sphere: min(0.01, 0.05 · 1)
+    0.01
+    """
+    fs = mesh._cache.get("rtsc_feature_size")
+    if fs is not None:
+        return fs
+    from .diffgeo import DiffGeo
+
+    k1, k2, _, _ = DiffGeo.of(mesh).principal
+    n = mesh.n_vertices
+    ns = min(n, 500)
+    idx = np.empty(ns, dtype=np.int64)
+    r = 0
+    for i in range(ns):
+        r = (1664525 * r + 1013904223) & 0xFFFFFFFF
+        idx[i] = r % n
+    samples = np.abs(np.stack([k1[idx], k2[idx]], axis=1).reshape(-1))
+    which = int(0.1 * samples.size)
+    p10 = float(np.partition(samples, which)[which])
+    _, rad = bounding_sphere(mesh.V[mesh.is_referenced])
+    fs = 0.05 * rad
+    if p10 > 0:
+        fs = min(0.01 / p10, fs)
+    mesh._cache["rtsc_feature_size"] = fs
     return fs
 
 
@@ -639,7 +756,9 @@ class LineSet:
 
         Returns the JSON text.
         """
-        text = json.dumps(self.to_dict())
+        from ._json import dumps
+
+        text = dumps(self.to_dict())  # strict JSON: a NaN strength becomes null (read back as NaN)
         if path is not None:
             Path(path).write_text(text)
         return text

@@ -74,7 +74,26 @@ def front_facing(mesh, *, view=(0.0, 0.0, 1.0), camera=None):
     return np.einsum("ij,ij->i", N, c - mesh.V[mesh.F[:, 0]]) > 0
 
 
-def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_inside=False):
+_STRENGTHS = ("radius", "unit")
+
+
+def _radius_strength(mesh, geo, N, Vv, s, camera):
+    """Per vertex: the radius of curvature across the contour, ``1/|κ_r|``, over the distance to the eye
+    (perspective), clipped to the bounding-box diagonal (see :func:`contours`)."""
+    w = Vv - s[:, None] * N
+    wn = np.linalg.norm(w, axis=1)
+    w = w / np.where(wn > 0, wn, 1.0)[:, None]
+    kr = np.abs(geo.normal_curvature(w))
+    bb = mesh.bounding_box
+    diag = float(np.linalg.norm(bb[1] - bb[0])) or 1.0
+    rad = np.minimum(np.divide(1.0, kr, out=np.full_like(kr, diag), where=kr > 1.0 / diag), diag)
+    if camera is not None:
+        d = np.linalg.norm(mesh.V - camera, axis=1)
+        rad = rad / np.where(d > 0, d, 1.0) * diag  # dimension of a length, like the orthographic case
+    return rad
+
+
+def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_inside=False, strength="radius"):
     """Contours of ``mesh`` seen from an orthographic direction or a perspective camera.
 
     Parameters
@@ -95,12 +114,21 @@ def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_ins
     trim_inside : bool, optional
         Smooth contours only: drop the parts where the radial curvature is negative (``κ_r sin²θ < 0``), the
         contour generator's hidden, "inside" part on a smooth surface (rtsc's trimming). Default False.
+    strength : {'radius', 'unit'}, optional
+        The strength that drawings turn into stroke weight (contours are never filtered by it).
+        ``"radius"`` (default): the radius of curvature of the surface across the contour, ``1/|κ_r|`` in
+        the direction of the projected view vector, divided by the distance to the eye for a perspective
+        camera (times the bounding-box diagonal, so it stays a length) and clipped to the bounding-box
+        diagonal. Reason: the image-space distance between the contour and the nearby isophotes grows with
+        this radius, so strokes are thick where the surface turns away slowly (the body of an animal) and
+        thin at tight folds (ears, gyri), the "isophote distance" rule of Goodwin et al. 2007 [3]_, and a
+        drawing's widths vary instead of being uniform. ``"unit"``: strength 1 (constant width).
 
     Returns
     -------
     LineSet
-        Label ``"contour"``, strength 1 (contours are not filtered). Mesh contours attribute each edge to its
-        front face.
+        Label ``"contour"``, strength as chosen by ``strength``. Mesh contours attribute each edge to its
+        front face (strength: the mean of its two vertices).
 
     Notes
     -----
@@ -111,6 +139,8 @@ def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_ins
     .. [1] A. Hertzmann, D. Zorin, "Illustrating smooth surfaces", SIGGRAPH 2000, doi:10.1145/344779.345074.
     .. [2] K. Lawonn, Illustrative Visualization of Medical Data Sets, dissertation, Magdeburg 2014,
        Sec. 4.2.1.
+    .. [3] T. Goodwin, I. Vollick, A. Hertzmann, "Isophote distance: a shading approach to artistic stroke
+       thickness", NPAR 2007, doi:10.1145/1274871.1274878.
 
     Examples
     --------
@@ -127,13 +157,20 @@ def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_ins
     if not isinstance(mesh, Mesh):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
     check_choice(kind, _KINDS, name="kind")
+    check_choice(strength, _STRENGTHS, name="strength")
     v, c = _camera(view, camera)
     params = {
         "view": None if v is None else v.tolist(),
         "camera": None if c is None else c.tolist(),
         "kind": kind,
         "trim_inside": bool(trim_inside),
+        "strength": strength,
     }
+    geo = DiffGeo.of(mesh)
+    N = geo.normals
+    Vv = view_vectors(mesh.V, view=view, camera=camera)
+    s = np.einsum("ij,ij->i", N, Vv)
+    sv = _radius_strength(mesh, geo, N, Vv, s, c) if strength == "radius" else None
     meta = {"method": "contours", "params": params}
     if kind == "mesh":
         front = front_facing(mesh, view=view, camera=camera)
@@ -145,16 +182,13 @@ def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_ins
         if not ids.size:
             return LineSet.empty(mesh, ("contour",), meta=meta)
         face = np.where(fa[ids], ef[ids, 0], ef[ids, 1])
-        return mesh_edge_lines(mesh, ids, faces=face, label="contour", meta=meta)
-    geo = DiffGeo.of(mesh)
-    N = geo.normals
-    Vv = view_vectors(mesh.V, view=view, camera=camera)
-    s = np.einsum("ij,ij->i", N, Vv)
+        es = None if sv is None else sv[mesh.edges[ids]].mean(axis=1)
+        return mesh_edge_lines(mesh, ids, strength=es, faces=face, label="contour", meta=meta)
     gate = None
     if trim_inside:
         w = Vv - s[:, None] * N  # projected view vector, |w| = sin θ
         gate = geo.normal_curvature(w)  # κ_r sin²θ
-    return zero_crossings(mesh, s, gate=gate, label="contour", meta=meta)
+    return zero_crossings(mesh, s, gate=gate, strength=sv, label="contour", meta=meta)
 
 
 class Contours(_Entry):
@@ -164,7 +198,13 @@ class Contours(_Entry):
     role = "lines"
     description = "Contours: zero set of n·v (smooth) or front/back face edges (mesh), dissertation 4.2.1"
     parameters = {"kind": ["smooth", "mesh"]}
-    defaults = {"view": (0.0, 0.0, 1.0), "camera": None, "kind": "smooth", "trim_inside": False}
+    defaults = {
+        "view": (0.0, 0.0, 1.0),
+        "camera": None,
+        "kind": "smooth",
+        "trim_inside": False,
+        "strength": "radius",
+    }
 
     def run(self, mesh, **params):
         return contours(mesh, **self.check_params(params))

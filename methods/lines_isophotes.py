@@ -83,7 +83,7 @@ def _illumination(mesh, light, view, camera):
     return np.einsum("ij,ij->i", N, D) * inv, None
 
 
-def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=20, cull_back=False):
+def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, cull_back=False):
     """Isophotes of ``mesh``: the curves ``n·l = c`` for several illumination levels ``c`` (spec §4.9).
 
     Parameters
@@ -100,7 +100,12 @@ def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=20,
     camera : (3,) array_like of float, optional
         Perspective camera (eye) position; the headlight is then a point light at the eye.
     levels : int or array_like of float, optional
-        The levels, see :func:`isophote_levels` (default 20: rtsc's 39 levels ``j/20``, ``|j| < 20``).
+        The levels, see :func:`isophote_levels`. Default 4: the 7 levels ``j/4``, ``|j| < 4``, of which a
+        headlight shows ``0`` (the contour), ``0.25``, ``0.5`` and ``0.75``. Reason: a drawing should read
+        as a few bands of shading; rtsc's 39 levels (``levels=20``) put 174k segments on a 52k-face scan
+        and take about 30 s to draw, and neighbouring levels merge into grey. The drawings give all
+        isophote levels one colour (the ``"isophote"`` family of
+        :func:`meshlines.reports.drawings.line_family`).
     cull_back : bool, optional
         Skip faces with ``n·v ≤ 0`` at all three vertices, as rtsc does (default False: isophotes are then
         independent of the view when ``light`` is given).
@@ -205,8 +210,8 @@ class Isophotes(_Entry):
     name = "isophotes"
     role = "lines"
     description = "Isophotes: level sets n·l = c of the Lambertian shading (headlight by default), rtsc"
-    parameters = {"levels": [5, 10, 20]}
-    defaults = {"light": None, "view": (0.0, 0.0, 1.0), "camera": None, "levels": 20, "cull_back": False}
+    parameters = {"levels": [4, 10, 20]}
+    defaults = {"light": None, "view": (0.0, 0.0, 1.0), "camera": None, "levels": 4, "cull_back": False}
 
     def run(self, mesh, **params):
         return isophotes(mesh, **self.check_params(params))

@@ -15,12 +15,19 @@ from .lines_pel import illumination
 __all__ = ["laplacian_lines", "LaplacianLines"]
 
 
+_RELATIVE = ("median", "max")
+
+
 def _tau(mesh, threshold, scale, magnitude):
-    """The absolute threshold: ``threshold · max|∇f|`` (``scale='max'``) or ``threshold / L``."""
+    """The absolute threshold: ``threshold · median|∇f|`` (``scale='median'``), ``threshold · max|∇f|``
+    (``'max'``) or ``threshold / L``."""
     if threshold == 0:
         return 0.0
     if isinstance(scale, str) and scale == "max":
         return threshold * float(magnitude.max(initial=0.0))
+    if isinstance(scale, str) and scale == "median":
+        ref = mesh.is_referenced
+        return threshold * (float(np.median(magnitude[ref])) if np.any(ref) else 0.0)
     return threshold / length_scale(mesh, scale)
 
 
@@ -31,10 +38,10 @@ def laplacian_lines(
     camera=None,
     light=None,
     clamp=False,
-    smoothing=0,
+    smoothing=3,
     gradient="fit",
-    threshold=0.1,
-    scale="max",
+    threshold=1.0,
+    scale="median",
     boundary_rings=2,
 ):
     """Laplacian lines of ``mesh``: ``Δf = 0`` where ``|∇f| > τ``, for the illumination ``f = n·l`` (§4.8).
@@ -55,18 +62,28 @@ def laplacian_lines(
         Illumination ``max(0, n·l)`` instead of ``n·l`` (default False; clamping breaks
         ``Δf = (Δn)·l`` and puts a kink, hence a spurious line, on the terminator).
     smoothing : int, optional
-        Passes of 1-ring smoothing of the illumination before differentiation (default 0; see
-        :func:`~meshlines.methods.lines_pel.illumination`).
+        Passes of 1-ring smoothing of the illumination before differentiation (see
+        :func:`~meshlines.methods.lines_pel.illumination`; about ``0.5 √k`` median edge lengths of blur).
+        Default 3, the same as :func:`~meshlines.methods.lines_pel.photic_extremum_lines` (they then share
+        the cached smoothed normals). Reason: the Laplacian of ``n·l`` is a second derivative of the normals,
+        and on scanned meshes its zero set without smoothing follows the scanner noise (Zhang et al. smooth
+        the normals too, spec §4.8); 3 passes remove the triangle-scale noise and keep features a few edges
+        wide. 0 differentiates the raw illumination.
     gradient : {'fit', 'voronoi'}, optional
         Estimator of ``∇f`` for the threshold (default ``"fit"``; see
         :func:`~meshlines.methods.lines_pel.illumination`).
     threshold : float, optional
-        Gradient-magnitude filter ``τ`` in the unit ``scale`` (default 0.1, the low end of the spec's
-        starting range 0.1–0.3 of the maximum): only the parts of the lines where the interpolated
-        ``|∇f|`` exceeds ``τ`` are kept. 0 keeps everything.
-    scale : {'max', 'bbox', 'edge', 'feature_size'} or float, optional
-        Unit of ``threshold``: ``"max"`` (default) the largest ``|∇f|`` over the vertices; otherwise ``1/L``
-        with the length ``L`` of :func:`meshlines.lines.length_scale` (``∇f`` has units of 1/length).
+        Gradient-magnitude filter ``τ`` in the unit ``scale``: only the parts of the lines where the
+        interpolated ``|∇f|`` exceeds ``τ`` are kept (default 1 median). 0 keeps everything.
+    scale : {'median', 'max', 'bbox', 'edge', 'feature_size', 'rtsc'} or float, optional
+        Unit of ``threshold``: ``"median"`` (default) the median ``|∇f|`` over the vertices, ``"max"`` the
+        largest; otherwise ``1/L`` with the length ``L`` of :func:`meshlines.lines.length_scale` (``∇f`` has
+        units of 1/length). Reason for the median: Laplacian zero crossings also run through flat, weakly
+        shaded regions, and the gate should drop those and keep the shading edges; a robust statistic of
+        ``|∇f|`` itself separates the two on any mesh, whereas the maximum is set by one outlier (on a
+        scanned cow the former ``0.1 · max`` kept 9 segments) and feature-size units differ by a factor
+        four between scans (the median ``|∇f|`` times rtsc's feature size is 0.05 on the bunny, 0.17 on
+        the brain). Keeping the upper half of the gradients keeps roughly half of the zero crossings.
     boundary_rings : int, optional
         Skip faces with a vertex within this many edge hops of the mesh boundary (default 2): the cotangent
         Laplacian of a boundary vertex is not a Laplace–Beltrami estimate, and its zero crossings would trace
@@ -112,8 +129,8 @@ def laplacian_lines(
     thr = check_in_range(threshold, 0.0, None, name="threshold")
     if not isinstance(scale, str):
         scale = length_scale(mesh, scale)  # validates a numeric scale
-    elif scale != "max" and scale not in SCALES:
-        raise ValueError(f"scale: unknown option {scale!r}; choose one of {sorted(SCALES + ('max',))}")
+    elif scale not in _RELATIVE and scale not in SCALES:
+        raise ValueError(f"scale: unknown option {scale!r}; choose one of {sorted(SCALES + _RELATIVE)}")
     rings = check_int(boundary_rings, name="boundary_rings", minimum=-1)
     il = illumination(
         mesh, view=view, camera=camera, light=light, clamp=clamp, smoothing=smoothing, gradient=gradient
@@ -157,16 +174,16 @@ class LaplacianLines(_Entry):
     description = (
         "Laplacian lines: zero set of the Laplacian of n·l where |grad(n·l)| > tau (Zhang 2009/2011)"
     )
-    parameters = {"threshold": [0.0, 0.1, 0.3]}
+    parameters = {"threshold": [0.0, 1.0, 2.0]}
     defaults = {
         "view": (0.0, 0.0, 1.0),
         "camera": None,
         "light": None,
         "clamp": False,
-        "smoothing": 0,
+        "smoothing": 3,
         "gradient": "fit",
-        "threshold": 0.1,
-        "scale": "max",
+        "threshold": 1.0,
+        "scale": "median",
         "boundary_rings": 2,
     }
 

@@ -540,7 +540,7 @@ def photic_extremum_lines(
     camera=None,
     light=None,
     clamp=False,
-    smoothing=0,
+    smoothing=3,
     gradient="fit",
     threshold=0.5,
     min_strength=0.0,
@@ -563,8 +563,12 @@ def photic_extremum_lines(
     clamp : bool, optional
         Illumination ``max(0, n·l)`` instead of ``n·l`` (default False).
     smoothing : int, optional
-        Passes of 1-ring smoothing of the illumination before differentiation (default 0; see
-        :func:`illumination`). PELs use third derivatives of the normals, so noisy meshes need some.
+        Passes of 1-ring smoothing of the illumination before differentiation (see :func:`illumination`;
+        ``k`` passes blur by about ``0.5 √k`` median edge lengths). Default 3. Reason: PELs use third
+        derivatives of the normals, so on scanned meshes the raw illumination draws the scanner noise (944
+        polylines on a 52k-face scan without smoothing, 354 with 3 passes; Xie et al. smooth too); 3 passes
+        remove triangle-scale noise and move the lines of smooth analytic surfaces by far less than an
+        edge. 0 differentiates the raw illumination.
     gradient : {'fit', 'voronoi'}, optional
         Per-vertex gradient estimator (default ``"fit"``; see :func:`illumination`).
     threshold : float, optional
@@ -658,7 +662,7 @@ class PhoticExtremumLines(_Entry):
         "camera": None,
         "light": None,
         "clamp": False,
-        "smoothing": 0,
+        "smoothing": 3,
         "gradient": "fit",
         "threshold": 0.5,
         "min_strength": 0.0,

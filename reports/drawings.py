@@ -42,7 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["drawing_svg", "drawing_png", "LINE_COLORS", "HIDDEN"]
+__all__ = ["drawing_svg", "drawing_png", "stroke_weights", "line_family", "LINE_COLORS", "HIDDEN", "WEIGHTS"]
 
 #: Default colours of the line labels of :mod:`meshlines.methods`; other labels cycle through ``_PALETTE``.
 LINE_COLORS = {
@@ -54,7 +54,20 @@ LINE_COLORS = {
     "suggestive_contour": "#555555",
     "suggestive_highlight": "#bbbbbb",
     "apparent_ridge": "#8c564b",
+    "isophote": "#7f7f7f",
+    "photic_extremum": "#9467bd",
+    "pel": "#9467bd",
+    "laplacian": "#e377c2",
+    "principal_highlight": "#ff7f0e",
+    "principal_highlight_ridge": "#ff7f0e",
+    "principal_highlight_valley": "#17becf",
+    "gaussian_zero": "#bcbd22",
+    "mean_zero": "#17becf",
 }
+#: How strengths become stroke weights, see :func:`stroke_weights`.
+WEIGHTS = ("quantile", "max")
+#: The strength quantiles that map to the thinnest and the thickest stroke (``weights="quantile"``).
+WEIGHT_QUANTILES = (0.15, 0.85)
 _PALETTE = ("#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f")
 #: Ways to draw hidden lines: drop them, dash them, or draw them like visible ones (no visibility test);
 #: :func:`drawing_png` also accepts ``"depth"`` (OpenGL depth test against the surface).
@@ -110,26 +123,120 @@ def _widths(stroke_width, name):
     return lo, hi
 
 
+def line_family(label):
+    """The family of a line label: the part before ``[`` (``'isophote[0.25]'`` → ``'isophote'``).
+
+    Labels of one family share a colour and one strength scale for the stroke weights.
+
+    Examples
+    --------
+    >>> line_family("isophote[0.25]"), line_family("ridge")
+    ('isophote', 'ridge')
+    """
+    return str(label).split("[", 1)[0]
+
+
+def stroke_weights(lines, *, weights="quantile", quantiles=WEIGHT_QUANTILES):
+    """Per-family maps from ``|strength|`` to a stroke weight in ``[0, 1]``.
+
+    Parameters
+    ----------
+    lines : LineSet
+    weights : {'quantile', 'max'}, optional
+        ``"quantile"`` (default): per line family (:func:`line_family`), the strengths at the quantiles
+        ``quantiles`` (default the 15th and 85th percentiles of the end-point strengths) map to 0 and 1,
+        linearly in between and clipped outside. Reason: the strengths of view-dependent lines have heavy
+        tails (the apparent-ridge strength blows up at the contour, max/median above 8,000 on a scanned
+        cow), so scaling by the largest value draws every other segment at the minimum width; quantiles
+        ignore the few outliers, and the clipping gives the lowest and the highest tenth of the strengths the
+        extreme weights, so the widths of a drawing span the whole ``(min, max)`` range (the 15th and 85th
+        percentiles rather than the 10th and 90th because a chain breaks into a run wherever its quantised
+        weight changes: mid-range weights make many short runs, the clipped ends few long ones). ``"max"``: the
+        weight is ``|strength| / max|strength|`` (the former rule).
+    quantiles : (float, float), optional
+        Lower and upper quantile in ``[0, 1]`` for ``"quantile"``.
+
+    Returns
+    -------
+    dict
+        ``{label: fn}`` with ``fn(strength array) -> weights``; a family whose strength is constant gets
+        weight 1 everywhere.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from meshlines.lines import zero_crossings
+    >>> from meshlines.testing import icosphere
+    >>> m = icosphere(2)
+    >>> ls = zero_crossings(m, m.V[:, 2], strength=np.abs(m.V[:, 0]), label="eq")
+    >>> w = stroke_weights(ls)["eq"](np.abs(ls.strength))
+    >>> float(w.min()), float(w.max())
+    (0.0, 1.0)
+    """
+    if weights not in WEIGHTS:
+        raise ValueError(f"weights: unknown option {weights!r}; choose one of {list(WEIGHTS)}")
+    try:
+        qlo, qhi = (float(q) for q in quantiles)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"quantiles: expected a (low, high) pair in [0, 1], got {quantiles!r}") from e
+    if not 0.0 <= qlo < qhi <= 1.0:
+        raise ValueError(f"quantiles: expected 0 <= low < high <= 1, got {quantiles!r}")
+    fam_of = {n: line_family(n) for n in lines.type_names}
+    ranges = {}
+    for fam in set(fam_of.values()):
+        sel = np.isin(lines.types, [t for t, n in enumerate(lines.type_names) if fam_of[n] == fam])
+        s = np.abs(lines.strength[sel]).ravel()
+        s = s[np.isfinite(s)]
+        if not s.size:
+            ranges[fam] = (0.0, 0.0)
+        elif weights == "max":
+            ranges[fam] = (0.0, float(s.max()))
+        else:
+            ranges[fam] = tuple(float(x) for x in np.quantile(s, [qlo, qhi]))
+
+    def make(lo, hi):
+        if not hi > lo:
+            return lambda x: np.ones(np.shape(x))
+        return lambda x: np.clip((np.abs(np.asarray(x, dtype=np.float64)) - lo) / (hi - lo), 0.0, 1.0)
+
+    return {n: make(*ranges[fam_of[n]]) for n in lines.type_names}
+
+
 def _colors(names, colors):
     if colors is not None and not isinstance(colors, dict):
         raise TypeError(f"colors: expected a dict {{label: colour}}, got {type(colors).__name__}")
-    out, k = {}, 0
+    out, fam_colors, k = {}, {}, 0
     for n in names:
-        c = (colors or {}).get(n) or LINE_COLORS.get(n)
+        fam = line_family(n)
+        c = (colors or {}).get(n) or (colors or {}).get(fam) or LINE_COLORS.get(n) or LINE_COLORS.get(fam)
+        c = c or fam_colors.get(fam)
         if c is None:
             c = _PALETTE[k % len(_PALETTE)]
             k += 1
-        out[n] = str(c)
+        fam_colors[fam] = out[n] = str(c)
     return out
 
 
 def _scene(
-    mesh, linesets, camera, *, hidden, modes, contours, method, visibility, stroke_width, colors, name
+    mesh,
+    linesets,
+    camera,
+    *,
+    hidden,
+    modes,
+    contours,
+    method,
+    visibility,
+    stroke_width,
+    colors,
+    name,
+    weights="quantile",
+    opacity=1.0,
 ):
     """Check the arguments and compute the line sets to draw.
 
-    Returns ``(lines, visible, hidden_set, colours, width_of)``: all lines, the visible and hidden parts
-    (None for ``keep``/``depth``) and a function from (label, strength) arrays to widths.
+    Returns ``(lines, visible, hidden_set, colours, style_of)``: all lines, the visible and hidden parts
+    (None for ``keep``/``depth``) and a function from (label, strength array) to ``(widths, opacities)``.
     """
     from meshlines.lines import LineSet
     from meshlines.visibility import METHODS, split_visibility
@@ -146,6 +253,7 @@ def _scene(
             f"visibility: expected a dict of split_visibility keywords, got {type(visibility).__name__}"
         )
     lo, hi = _widths(stroke_width, name)
+    alo, ahi = _opacities(opacity)
     if contours:
         from meshlines.methods import contours as _contours
 
@@ -155,20 +263,35 @@ def _scene(
         raise ValueError("linesets: nothing to draw (no line sets and contours=None)")
     lines = LineSet.concatenate(sets) if len(sets) > 1 else sets[0]
     cols = _colors(lines.type_names, colors)
-    # strength reference per label, from all lines, so widths do not depend on visibility
-    ref = {}
-    for t, n in enumerate(lines.type_names):
-        s = np.abs(lines.strength[lines.types == t])
-        ref[n] = float(s.max()) if s.size and s.max() > 0 else 1.0
-
-    def width_of(label, strength):
-        return lo + (hi - lo) * np.clip(np.abs(strength) / ref[label], 0.0, 1.0)
-
     vis = hid = None
     if hidden in ("remove", "dashed"):
         res = split_visibility(mesh, lines, camera, method=method, **(visibility or {}))
         vis, hid = res.visible, (res.hidden if hidden == "dashed" else None)
+    # weights per family from the visible lines (all lines when visibility is not computed): the strokes
+    # span the width range over what the drawing shows (on a multi-part scan most lines can be hidden)
+    ref = vis if vis is not None and len(vis) else lines
+    wmap = stroke_weights(ref, weights=weights)
+    for n in lines.type_names:
+        wmap.setdefault(n, lambda x: np.ones(np.shape(x)))
+
+    def width_of(label, strength, levels=16):
+        t = np.round(wmap[label](strength) * levels) / levels  # quantised: runs of one style stay long
+        return lo + (hi - lo) * t, alo + (ahi - alo) * t
+
     return lines, vis, hid, cols, width_of
+
+
+def _opacities(opacity):
+    if isinstance(opacity, numbers.Real) and not isinstance(opacity, bool):
+        lo = hi = float(opacity)
+    else:
+        try:
+            lo, hi = (float(v) for v in opacity)
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"opacity: expected an opacity or a (min, max) pair, got {opacity!r}") from e
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo <= hi <= 1):
+        raise ValueError(f"opacity: opacities must satisfy 0 < min <= max <= 1, got {opacity!r}")
+    return lo, hi
 
 
 def _in_front(ls, camera):
@@ -180,10 +303,10 @@ def _in_front(ls, camera):
 
 
 def _runs(ls, camera, width_of, *, levels=16):
-    """Chained polylines of ``ls`` cut into runs of one width.
+    """Chained polylines of ``ls`` cut into runs of one style.
 
-    Returns a list of ``(label, width, xy (p, 2), P (p, 3), closed)``; widths are quantised to ``levels``
-    steps so that runs stay long.
+    Returns a list of ``(label, (width, opacity), xy (p, 2), P (p, 3), closed)``; the weights are quantised
+    to ``levels`` steps so that runs stay long.
     """
     out = []
     if not len(ls):
@@ -194,22 +317,20 @@ def _runs(ls, camera, width_of, *, levels=16):
             P, s = np.vstack([P, P[:1]]), np.concatenate([s, s[:1]])
         if len(P) < 2:
             continue
-        w = width_of(pl.label, 0.5 * (s[1:] + s[:-1]))
-        lo, hi = float(w.min()), float(w.max())
-        if hi > lo:
-            w = np.round(w * levels) / levels
+        w, a = width_of(pl.label, 0.5 * (s[1:] + s[:-1]), levels)
         xy, _ = camera.project(P)
-        brk = np.flatnonzero(np.diff(w) != 0) + 1
+        brk = np.flatnonzero((np.diff(w) != 0) | (np.diff(a) != 0)) + 1
         starts = np.concatenate([[0], brk])
         stops = np.concatenate([brk, [len(w)]])
         single = len(starts) == 1
+        alpha = a
         for a, b in zip(starts.tolist(), stops.tolist(), strict=True):
             closed = pl.closed and single
             sl = slice(a, b + 1)
             Q, X = P[sl], xy[sl]
             if closed:
                 Q, X = Q[:-1], X[:-1]
-            out.append((pl.label, float(w[a]), X, Q, closed))
+            out.append((pl.label, (float(w[a]), float(alpha[a])), X, Q, closed))
     return out
 
 
@@ -250,12 +371,13 @@ def _svg_group(runs, colors, precision, group_id, attrs, width_scale=1.0):
         lines.append(
             f'    <g class="{e(_css_class(label))}" data-label="{e(label)}" stroke="{e(colors[label])}">'
         )
-        for w, xy, closed in items:
+        for (w, alpha), xy, closed in items:
             pts = _points(xy, precision)
             if pts is None:
                 continue
             tag = "polygon" if closed else "polyline"
-            lines.append(f'      <{tag} points="{pts}" stroke-width="{_num(w * width_scale, 3)}"/>')
+            op = f' stroke-opacity="{_num(alpha, 3)}"' if alpha < 1 else ""
+            lines.append(f'      <{tag} points="{pts}" stroke-width="{_num(w * width_scale, 3)}"{op}/>')
             n += 1
         lines.append("    </g>")
     lines.append("  </g>")
@@ -271,7 +393,9 @@ def drawing_svg(
     hidden="remove",
     contours=None,
     method="raycast",
-    stroke_width=(0.6, 2.0),
+    stroke_width=(0.4, 2.4),
+    opacity=1.0,
+    weights="quantile",
     colors=None,
     background="white",
     title=None,
@@ -299,8 +423,14 @@ def drawing_svg(
     method : {'raycast', 'depth_buffer'}, optional
         Visibility method, see :func:`meshlines.visibility.split_visibility`.
     stroke_width : float or (float, float), optional
-        A fixed width, or ``(min, max)`` widths in pixels: per label, ``|strength|`` divided by the label's
-        largest ``|strength|`` maps linearly onto ``[min, max]`` (default ``(0.6, 2.0)``).
+        A fixed width, or ``(min, max)`` widths in pixels: the stroke weight of :func:`stroke_weights` maps
+        linearly onto ``[min, max]`` (default ``(0.4, 2.4)``, a 6× range so that thin and thick strokes are
+        told apart at a glance).
+    opacity : float or (float, float), optional
+        A fixed stroke opacity (default 1), or ``(min, max)``: the same weight also fades the strokes, as
+        rtsc's alpha fading does (e.g. ``(0.2, 1.0)``). Width weighting and fading can be combined.
+    weights : {'quantile', 'max'}, optional
+        How strengths become weights, see :func:`stroke_weights` (default ``"quantile"``).
     colors : dict, optional
         Colour per label (any SVG colour), overriding :data:`LINE_COLORS`.
     background : str or None, optional
@@ -363,6 +493,8 @@ def drawing_svg(
         stroke_width=stroke_width,
         colors=colors,
         name="stroke_width",
+        weights=weights,
+        opacity=opacity,
     )
     shown = _in_front(lines if vis is None else vis, camera)
     W, H = camera.width, camera.height
@@ -460,6 +592,8 @@ def drawing_png(
     contours=None,
     method="raycast",
     line_width=(1.0, 3.0),
+    opacity=1.0,
+    weights="quantile",
     colors=None,
     background="white",
     lift=2.0,
@@ -491,6 +625,10 @@ def drawing_png(
         Visibility method for ``"remove"`` and ``"dashed"``.
     line_width : float or (float, float), optional
         Line width in pixels, fixed or ``(min, max)`` by strength as in :func:`drawing_svg`.
+    opacity : float or (float, float), optional
+        Line opacity, fixed or ``(min, max)`` by strength as in :func:`drawing_svg`.
+    weights : {'quantile', 'max'}, optional
+        See :func:`stroke_weights`.
     colors : dict, optional
         Colour per label, overriding :data:`LINE_COLORS`.
     background : str, optional
@@ -543,6 +681,8 @@ def drawing_png(
         stroke_width=line_width,
         colors=colors,
         name="line_width",
+        weights=weights,
+        opacity=opacity,
     )
     pv = _pyvista()
     from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper, vtkRenderer
@@ -558,17 +698,17 @@ def drawing_png(
     # (pieces, colour, width) per actor: hidden dashes first, then the visible lines
     groups = {}
     if hid is not None:
-        for label, w, X, Q, closed in _runs(_in_front(hid, camera), camera, width_of):
+        for label, (w, a), X, Q, closed in _runs(_in_front(hid, camera), camera, width_of):
             if closed:
                 X, Q = np.vstack([X, X[:1]]), np.vstack([Q, Q[:1]])
             col = 0.45 * _rgb(cols[label]) + 0.55 * bg
-            key = (0, label, round(max(0.6 * w, 1.0), 2))
+            key = (0, label, round(max(0.6 * w, 1.0), 2), round(a, 3))
             groups.setdefault(key, (col, []))[1].extend(_dashes(X, Q, d_on, d_off))
     shown = _in_front(lines if vis is None else vis, camera)
-    for label, w, _, Q, closed in _runs(shown, camera, width_of):
+    for label, (w, a), _, Q, closed in _runs(shown, camera, width_of):
         if closed:
             Q = np.vstack([Q, Q[:1]])
-        key = (1, label, round(w, 2))
+        key = (1, label, round(w, 2), round(a, 3))
         groups.setdefault(key, (_rgb(cols[label]), []))[1].append(Q)
 
     theme = pv.themes.DocumentTheme()
@@ -595,7 +735,7 @@ def drawing_png(
             overlay.InteractiveOff()
             p.ren_win.SetNumberOfLayers(2)
             p.ren_win.AddRenderer(overlay)
-        for (_, _, w), (col, pieces) in sorted(groups.items(), key=lambda kv: kv[0]):
+        for (_, _, w, alpha), (col, pieces) in sorted(groups.items(), key=lambda kv: kv[0]):
             pieces = [q for q in pieces if len(q) >= 2]
             if not pieces:
                 continue
@@ -603,7 +743,7 @@ def drawing_png(
                 pieces = [lifted(q) for q in pieces]
             poly = _polydata(pv, pieces)
             if overlay is None:
-                p.add_mesh(poly, color=col, line_width=w, lighting=False)
+                p.add_mesh(poly, color=col, line_width=w, opacity=alpha, lighting=False)
             else:
                 mapper = vtkPolyDataMapper()
                 mapper.SetInputData(poly)
@@ -612,6 +752,7 @@ def drawing_png(
                 prop = actor.GetProperty()
                 prop.SetColor(*col)
                 prop.SetLineWidth(w)
+                prop.SetOpacity(alpha)
                 prop.LightingOff()
                 overlay.AddActor(actor)
         camera.apply(p)

@@ -99,14 +99,14 @@ def test_laplacian_lines_on_an_elliptic_cylinder_include_the_minima_of_the_slope
     errs = []
     for n in (64, 128, 256):
         m = elliptic_cylinder(a, b, n)
-        ls = laplacian_lines(m, light=light, threshold=0.1)
+        ls = laplacian_lines(m, smoothing=0, scale="max", light=light, threshold=0.1)
         P = ls.positions.reshape(-1, 3)
         dist, which = arc_distance_to_roots(P, a, b, roots)
         errs.append(dist.max())
         for j in range(6):  # each ruling is drawn over the whole height (minus the skipped rings)
             z = P[which == j, 2]
             assert z.size and z.min() < -0.8 + 8 * np.pi / n and z.max() > 0.8 - 8 * np.pi / n
-        gated = laplacian_lines(m, light=light, threshold=0.25)
+        gated = laplacian_lines(m, smoothing=0, scale="max", light=light, threshold=0.25)
         dist, which = arc_distance_to_roots(gated.positions.reshape(-1, 3), a, b, roots)
         assert set(np.unique(which).tolist()) == set(np.flatnonzero(~weak).tolist())
     assert errs[-1] < 3e-3
@@ -215,14 +215,14 @@ def test_gradient_gate_keeps_exactly_the_parts_above_tau(scale):
     e = dg.ellipsoid(1.5, 1.0, 0.7, resolution=4)
     m = Mesh(e.V, e.F)
     light = unit([0.2, 0.9, 0.1])
-    full = laplacian_lines(m, light=light, threshold=0.0)
+    full = laplacian_lines(m, smoothing=0, scale="max", light=light, threshold=0.0)
     g = np.linalg.norm(illumination(m, light=light).gradient, axis=1)
     tau = full.strength[np.argmax(np.abs(np.diff(full.strength, axis=1)))].mean()  # some segment straddles it
     if scale == "max":
         thr = tau / g.max()
     else:  # threshold / L, L the bounding-box diagonal or the given length
         thr = tau * (np.linalg.norm(np.ptp(m.V, axis=0)) if scale == "bbox" else scale)
-    cut = laplacian_lines(m, light=light, threshold=thr, scale=scale)
+    cut = laplacian_lines(m, smoothing=0, light=light, threshold=thr, scale=scale)
     s0, s1 = full.strength.T
     assert 0 < len(cut) < len(full) and ((s0 < tau) != (s1 < tau)).any()
     assert cut.strength.min() >= tau * (1 - 1e-9)

@@ -84,7 +84,7 @@ def test_directional_light_pel_on_a_sphere_is_the_terminator_and_converges(R):
     errs, hs = [], []
     for level in (3, 4, 5):
         m = sphere_mesh(level, R)
-        ls = photic_extremum_lines(m, light=LIGHT)
+        ls = photic_extremum_lines(m, smoothing=0, light=LIGHT)
         (poly,) = ls.polylines()
         assert poly.closed
         errs.append(np.abs(ls.positions.reshape(-1, 3) @ LIGHT).max())
@@ -103,7 +103,7 @@ def test_perspective_headlight_pel_on_a_sphere_is_the_exact_circle():
     assert abs(theta - np.arccos(R / d)) > 0.3  # not the contour: the headlight PEL lies inside it
     errs = []
     for level in (3, 4, 5):
-        ls = photic_extremum_lines(sphere_mesh(level, R), camera=d * axis)
+        ls = photic_extremum_lines(sphere_mesh(level, R), smoothing=0, camera=d * axis)
         assert ls.n_polylines == 1 and ls.polylines()[0].closed
         P = ls.positions.reshape(-1, 3)
         errs.append(np.abs(np.arccos(np.clip(P @ axis / R, -1, 1)) - theta).max() * R)
@@ -124,7 +124,7 @@ def test_pel_on_an_elliptic_cylinder_are_the_maxima_of_the_shading_slope(alpha, 
     errs = []
     for n in (64, 128, 256):
         m = elliptic_cylinder(a, b, n)
-        ls = photic_extremum_lines(m, light=light)
+        ls = photic_extremum_lines(m, smoothing=0, light=light)
         P = ls.positions.reshape(-1, 3)
         dist, which = arc_distance_to_roots(P, a, b, pel)
         errs.append(dist.max())
@@ -397,10 +397,10 @@ def torus_view():
 
 def test_min_strength_keeps_exactly_the_strong_parts(torus_view):
     m, view = torus_view
-    full = photic_extremum_lines(m, view=view, threshold=0.0)
+    full = photic_extremum_lines(m, smoothing=0, view=view, threshold=0.0)
     g = pel_fields(m, view=view).magnitude
     tau = full.strength[np.argmax(np.abs(np.diff(full.strength, axis=1)))].mean()  # some segment straddles it
-    cut = photic_extremum_lines(m, view=view, threshold=0.0, min_strength=tau / g.max())
+    cut = photic_extremum_lines(m, smoothing=0, view=view, threshold=0.0, min_strength=tau / g.max())
     s0, s1 = full.strength.T
     assert 0 < len(cut) < len(full) and ((s0 < tau) != (s1 < tau)).any()
     assert cut.strength.min() >= tau * (1 - 1e-12)
