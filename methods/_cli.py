@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import argparse
 import csv
+import sys
 import json
 
 from meshlines.cli import (
@@ -141,8 +143,38 @@ def _parse_params(items):
     return out
 
 
+# "-0.4,0.3,-1" is a value, not an option: argparse only takes single negative numbers for values
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_NEGATIVE_LIST = rf"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?:[,\s]+{_NUMBER})*$"
+
+
+class _ListLineMethods(argparse.Action):
+    """``--list``: print the registered feature-line methods and exit (no mesh needed)."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from meshlines import registry
+
+        rows = []
+        for name in registry.available("lines"):
+            e = registry.get(name)
+            kind = "view-dependent" if {"view", "camera"} & set(getattr(e, "defaults", {}) or {}) else ""
+            rows.append(f"  {name:<24s} {kind:<15s} {(e.description or '').strip()}")
+        sys.stdout.write("feature-line methods (--method NAME; parameters with --param K=V):\n")
+        sys.stdout.write("\n".join(rows) + "\n")
+        parser.exit(0)
+
+
 def _add_lines_arguments(p):
+    import re
+
+    p._negative_number_matcher = re.compile(_NEGATIVE_LIST)  # accept --view -0.4,0.3,-1
     _add_mesh_argument(p)
+    p.add_argument(
+        "--list", action=_ListLineMethods, help="list the registered feature-line methods and exit"
+    )
     p.add_argument("--method", required=True, help="a registered feature-line method (see --list)")
     p.add_argument(
         "--param",
@@ -158,7 +190,8 @@ def _add_lines_arguments(p):
         metavar="X,Y,Z",
         default="0.3,0.2,1",
         help="direction towards the camera, which is fitted to the mesh (perspective, 30 degrees): the view of "
-        "view-dependent methods (unless --param view/camera is given) and of --svg/--png (default 0.3,0.2,1)",
+        "view-dependent methods (unless --param view/camera is given) and of --svg/--png (default 0.3,0.2,1; "
+        "negative components are fine: --view -0.4,0.3,-1)",
     )
     p.add_argument("--size", metavar="W,H", default="800,800", help="drawing size in pixels (800,800)")
     p.add_argument("--svg", metavar="LINES.svg", help="write a vector line drawing, hidden lines removed")
@@ -192,7 +225,8 @@ def _run_lines(args):
     w, h = _parse_numbers(args.size, name="--size", count=2, kind=int)
     view = _parse_numbers(args.view, name="--view", count=3)
     camera = Camera.fit(mesh.V[mesh.is_referenced], direction=view, width=w, height=h)
-    if not {"view", "camera"} & set(given):
+    explicit = set(given)
+    if not {"view", "camera"} & explicit:
         given = {**entry_keywords(entry, camera), **given}
     params = entry.check_params(given)
     skip, reason = entry.skip(mesh=mesh)
@@ -200,10 +234,17 @@ def _run_lines(args):
         raise CLIError(f"{args.method}: {reason}")
     lines = entry.run(mesh, **params)
     polylines = lines.polylines()
+    shown = dict(params)
+    if "view" in shown and shown.get("camera") is not None and "view" not in explicit:
+        shown["view"] = None  # the eye position was used; the entry's default view was not
     summary = {
         "mesh": str(path),
         "method": args.method,
-        "params": params,
+        "params": shown,
+        "view": [-float(x) for x in camera.forward]
+        if "view" not in explicit and "camera" not in explicit
+        else None,
+        "camera": camera.to_dict(),
         "segments": len(lines),
         "polylines": len(polylines),
     }

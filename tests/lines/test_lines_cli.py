@@ -53,3 +53,34 @@ def test_an_explicit_view_parameter_wins_and_view_independent_methods_draw_too(t
     rc = main(["lines", str(tmp_path / "s.off"), "--method", "crease_lines", "--param", "angle=10",
                "--png", str(png), "--with-contours", "--hidden", "dashed"])  # fmt: skip
     assert rc == 0 and png.exists()
+
+
+def test_list_prints_every_registered_line_method_without_a_mesh(capsys):
+    from meshlines import registry
+
+    assert main(["lines", "--list"]) == 0
+    out = capsys.readouterr().out
+    names = registry.available("lines")
+    assert names and all(f"  {n} " in out for n in names)
+    assert main(["lines", "--help"]) == 0
+    assert "--list" in capsys.readouterr().out
+
+
+def test_negative_view_components_are_a_value_and_the_summary_records_the_camera(tmp_path, capsys):
+    import json
+
+    m = icosphere(3)
+    write_mesh(tmp_path / "s.off", m.V, m.F)
+    rc = main(["lines", str(tmp_path / "s.off"), "--method", "contours", "--view", "-0.4,0.3,-1", "--json"])
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    d = np.array([-0.4, 0.3, -1.0]) / np.linalg.norm([-0.4, 0.3, -1.0])
+    assert np.allclose(out["view"], d)
+    eye = np.array(out["camera"]["position"])
+    assert np.allclose(out["params"]["camera"], eye) and out["params"]["view"] is None
+    # the camera was fitted along the given direction, about the sphere's centre
+    assert np.allclose(eye / np.linalg.norm(eye), d, atol=1e-9)
+    rc = main(["lines", str(tmp_path / "s.off"), "--method", "contours", "--view=-1e-1,0,-2", "--json"])
+    assert rc == 0 and np.allclose(
+        json.loads(capsys.readouterr().out)["view"], [-0.1 / np.hypot(0.1, 2), 0, -2 / np.hypot(0.1, 2)]
+    )
