@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -65,31 +66,40 @@ class RunSummary:
 
 @contextlib.contextmanager
 def _exclusive_run(path):
-    """Hold an exclusive lock on ``<store>.lock`` for the duration of a run.
+    """Hold an exclusive lock on the store file itself for the duration of a run.
 
     Two runs writing one store at once would race on schema changes and run trials twice, so a second run is
-    refused with a clear error while the first holds the lock (POSIX ``flock``; released when the process
-    ends, also when it is killed).
+    refused with a clear error while the first holds the lock (POSIX ``flock``, released when the process
+    ends, also when it is killed). The lock is taken on the database file (its inode), created empty when
+    missing, so a symbolic link, a hard link or another spelling of the path is the same store. ``flock``
+    locks are independent of the POSIX record locks SQLite takes on the same file, and the descriptor is
+    closed only after the store's connection is.
     """
     try:
         import fcntl
     except ImportError:  # pragma: no cover - not POSIX: no locking
         yield
         return
-    lock_path = Path(str(path) + ".lock")
-    lock_path.parent.mkdir(parents=True, exist_ok=True)
-    fh = open(lock_path, "a+")
+    real = Path(path).resolve()
+    if real.is_dir():
+        raise ValueError(f"store {path}: is a directory, not a results store file")
+    real.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        fd = os.open(real, os.O_RDONLY | os.O_CREAT, 0o666)
+    except OSError as e:
+        raise ValueError(f"store {path}: cannot open it to lock it ({e.strerror})") from None
     try:
         try:
-            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
+            same = "" if str(real) == str(path) else f" (the file {real})"
             raise ValueError(
-                f"store {path}: another 'study run' is writing it (lock {lock_path} is held); "
-                "wait for that run to finish, or use another --store"
+                f"store {path}: another 'study run' is writing it{same}; wait for that run to finish, or use "
+                "another --store"
             ) from None
         yield
     finally:
-        fh.close()
+        os.close(fd)
 
 
 def run_study(

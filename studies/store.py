@@ -116,6 +116,79 @@ def machine_info():
     }
 
 
+class _StoreConnection(sqlite3.Connection):
+    """An SQLite connection whose errors name the store file (``ValueError``, one line)."""
+
+    store_path = None
+
+    def execute(self, *args, **kwargs):
+        try:
+            return super().execute(*args, **kwargs)
+        except sqlite3.DatabaseError as e:
+            if self.store_path is None:
+                raise
+            raise ValueError(f"store {self.store_path}: {e} (is the file damaged or in use?)") from e
+
+    def executescript(self, *args, **kwargs):
+        try:
+            return super().executescript(*args, **kwargs)
+        except sqlite3.DatabaseError as e:
+            if self.store_path is None:
+                raise
+            raise ValueError(f"store {self.store_path}: {e} (is the file damaged or in use?)") from e
+
+
+def _check_writable(path):
+    """Refuse, in one line, a store that a run cannot write (file or folder read-only: SQLite's write-ahead log
+    lives next to the file)."""
+    folder = path.parent if str(path.parent) else Path(".")
+    if not os.access(path, os.W_OK):
+        raise ValueError(
+            f"store {path}: the file is read-only; 'study run' must write it (read-only commands such as "
+            "'study status', 'study export' and 'meshlines report' can read it)"
+        )
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ValueError(
+            f"store {path}: its folder {folder} is read-only; 'study run' must create the write-ahead log "
+            "next to the store (read-only commands can read it)"
+        )
+
+
+def _connect_readonly(path):
+    """A read-only connection that works in read-only folders and on read-only files.
+
+    ``mode=ro`` first; when SQLite cannot create the shared-memory file of a write-ahead-log store (a read-only
+    folder), the file is opened ``immutable`` instead, which is exact only when no write-ahead log holds data
+    that is not in the main file yet: such a store is refused rather than read incompletely.
+    """
+    from urllib.parse import quote
+
+    uri = "file:" + quote(str(path.resolve()))
+
+    def _open(query):
+        con = sqlite3.connect(
+            uri + query, uri=True, timeout=60.0, isolation_level=None, factory=_StoreConnection
+        )
+        try:
+            con.execute("SELECT name FROM sqlite_master LIMIT 1").fetchall()
+        except Exception:
+            con.close()
+            raise
+        return con
+
+    try:
+        return _open("?mode=ro")
+    except (sqlite3.OperationalError, ValueError):
+        wal = Path(str(path) + "-wal")
+        if wal.exists() and wal.stat().st_size > 0:
+            raise ValueError(
+                f"store {path}: its write-ahead log {wal.name} holds results that are not in the main file yet "
+                "and the folder is read-only; copy the store and its -wal file to a writable folder and read "
+                "the copy"
+            ) from None
+        return _open("?mode=ro&immutable=1")
+
+
 class ResultsStore:
     """A study's SQLite results file (see the module documentation for the schema).
 
@@ -124,7 +197,15 @@ class ResultsStore:
     path : str or os.PathLike
         The file; its folder is created when ``create`` is true.
     create : bool, optional
-        Create the file if missing (default). With ``False`` a missing file raises ``FileNotFoundError``.
+        Open for writing and create the file if missing (default; a read-only file or folder is refused in one
+        line). With ``False`` the store is opened read-only (``mode=ro``, or ``immutable`` in a read-only
+        folder), as every read-only command does; a missing file raises ``FileNotFoundError``.
+
+    Raises
+    ------
+    ValueError
+        One line naming the file: not a results store, damaged (``PRAGMA quick_check``), a directory, empty
+        (read-only), read-only (for writing), another schema version.
 
     Examples
     --------
@@ -138,30 +219,47 @@ class ResultsStore:
 
     def __init__(self, path, *, create=True):
         self.path = Path(path)
+        self.readonly = not create
+        if self.path.is_dir():
+            raise ValueError(f"store {self.path}: is a directory, not a results store file")
         if not self.path.exists():
             if not create:
+                if self.path.is_symlink():
+                    raise ValueError(f"store {self.path}: a dangling or looping symbolic link")
                 raise FileNotFoundError(2, "no results store", str(self.path))
             self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._conn = sqlite3.connect(str(self.path), timeout=60.0, isolation_level=None)
-        self._conn.row_factory = sqlite3.Row
+        elif create:
+            _check_writable(self.path)
+        self._conn = None
         try:
+            if self.readonly:
+                self._conn = _connect_readonly(self.path)
+            else:
+                self._conn = sqlite3.connect(
+                    str(self.path), timeout=60.0, isolation_level=None, factory=_StoreConnection
+                )
+            self._conn.row_factory = sqlite3.Row
             # look before writing anything: a file that is not one of our stores is refused, never adopted
             self._check_is_store()
-            self._conn.execute("PRAGMA journal_mode=WAL")
-            self._conn.execute("PRAGMA synchronous=FULL")
-            self._conn.executescript(_SCHEMA)
+            if not self.readonly:
+                self._conn.execute("PRAGMA journal_mode=WAL")
+                self._conn.execute("PRAGMA synchronous=FULL")
+                self._conn.executescript(_SCHEMA)
         except sqlite3.DatabaseError as e:
             self.close()
             raise ValueError(f"store {self.path}: not a readable SQLite results store ({e})") from e
         except ValueError:
             self.close()
             raise
+        self._conn.store_path = self.path  # from here on, SQLite errors name the file (one line)
         self._metric_columns = None
 
     def _check_is_store(self):
         """Raise ``ValueError`` unless the file is empty (a new store) or has this module's schema."""
         tables = {r[0] for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
         if not tables:
+            if self.readonly:
+                raise ValueError(f"store {self.path}: is empty (no results stored yet)")
             return
         ours = {"meta", "runs", "trials"}
         if not ours <= tables:
@@ -177,6 +275,15 @@ class ResultsStore:
         if row is not None and row[0] != json.dumps(SCHEMA_VERSION):
             raise ValueError(
                 f"store {self.path}: schema version {row[0]}, this meshlines reads version {SCHEMA_VERSION}"
+            )
+        # structural damage (a zeroed or overwritten page): SQLite has no checksums, but its b-tree checks
+        # catch what would otherwise surface later as "database disk image is malformed"
+        bad = [r[0] for r in self._conn.execute("PRAGMA quick_check(3)")]
+        if bad != ["ok"]:
+            what = " ".join("; ".join(bad).replace("*** in database main ***", "").split())
+            raise ValueError(
+                f"store {self.path}: the SQLite file is damaged ({what}); restore it from a copy or start over "
+                "with --fresh"
             )
 
     # -----------------------------------------------------------------------------------------------------

@@ -143,18 +143,38 @@ if __name__ == "__main__":
 """
 
 
+def _alias(store, how):
+    """Another name of ``store``: the same path, a symbolic link, a hard link or a path through '..'."""
+    if how == "same path":
+        return store
+    if how == "symlink":
+        link = store.parent / "link.sqlite"
+        link.symlink_to(store)
+        return link
+    if how == "hard link":
+        store.touch()
+        link = store.parent / "hard.sqlite"
+        os.link(store, link)
+        return link
+    sub = store.parent / "sub"
+    sub.mkdir()
+    return sub / ".." / store.name
+
+
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX process handling")
-def test_two_concurrent_runs_of_one_store_are_refused_or_serialised(tmp_path):
+@pytest.mark.parametrize("how", ["same path", "symlink", "hard link"])
+def test_two_concurrent_runs_of_one_store_are_refused_or_serialised(tmp_path, how):
     driver = tmp_path / "driver.py"
     driver.write_text(DRIVER, encoding="utf-8")
     store, go = tmp_path / "shared.sqlite", tmp_path / "go"
+    names = [store, _alias(store, how)]
     procs = []
     for k in range(2):
         out, err = open(tmp_path / f"out{k}", "wb"), open(tmp_path / f"err{k}", "wb")
         procs.append(
             (
                 subprocess.Popen(
-                    [sys.executable, str(driver), str(store), str(go), str(tmp_path / f"ready{k}")],
+                    [sys.executable, str(driver), str(names[k]), str(go), str(tmp_path / f"ready{k}")],
                     cwd=tmp_path,
                     stdout=out,
                     stderr=err,
@@ -193,3 +213,18 @@ def test_two_concurrent_runs_of_one_store_are_refused_or_serialised(tmp_path):
     # serialised means each trial ran once; a refused run must not have touched the trials either
     assert [r["attempts"] for r in rows] == [1] * SMOKE_TRIALS, report
     assert all(r["state"] == "finished" for r in runs), (report, runs)
+
+
+@pytest.mark.parametrize("how", ["symlink", "hard link", "dotdot"])
+def test_a_run_through_another_name_of_a_store_in_use_is_refused(tmp_path, how):
+    """The lock is on the database file itself: every name of it is the same store (deterministic version of
+    the concurrent test: this process holds the lock of a run)."""
+    from meshlines.studies.runner import _exclusive_run
+
+    store = tmp_path / "cs.sqlite"
+    other = _alias(store, how)
+    with _exclusive_run(store):
+        with pytest.raises(ValueError, match="another 'study run' is writing it") as info:
+            run_study("smoke", store=other, executor="serial", progress=False)
+    assert str(other) in str(info.value)
+    assert run_study("smoke", store=other, executor="serial", progress=False).ran == SMOKE_TRIALS
