@@ -103,12 +103,40 @@ def _caption_lines(table):
 
 # ------------------------------------------------------------------------------------------------------------
 _MD_TAG_START = re.compile(r"<(?=[A-Za-z/!?])")
+# an inline link or image "[text](target" or "[text] (target", and a reference definition "[label]:"
+_MD_LINK = re.compile(r"(!?)\[((?:[^\[\]\\]|\\.)*)\](\s*)(\(\s*<?([^)\s>]*)|:)")
+_SCHEME = re.compile(r"^[A-Za-z][A-Za-z0-9+.\-]*:")
+
+
+def _md_safe_target(target):
+    """Whether a Markdown link target is a relative path or an http(s) URL, judged as a renderer decodes it
+    (HTML entities and backslash escapes resolved, control characters and whitespace dropped)."""
+    t = html.unescape(target).replace("\\", "")
+    t = "".join(ch for ch in t if ch.isprintable() and not ch.isspace()).lstrip("<")
+    if _SCHEME.match(t):
+        return t.lower().startswith(("http:", "https:"))
+    return True  # no scheme: a relative path (or a protocol-relative URL, which is http(s))
+
+
+def _md_neutral_links(text):
+    """``text`` with the brackets of every link, image or reference definition whose target is not a
+    relative path or http(s) written ``\\[``/``\\]``, so it renders as plain text."""
+
+    def fix(m):
+        bang, label, gap, rest, target = m.groups()
+        if rest != ":" and _md_safe_target(target or ""):
+            return m.group(0)
+        return f"{bang}\\[{label}\\]{gap}{rest}"
+
+    return _MD_LINK.sub(fix, text)
 
 
 def _md_no_html(text):
-    """``text`` with every ``<`` that could open raw HTML in Markdown (``<`` before a letter, ``/``, ``!`` or
-    ``?``, the CommonMark rule) written as ``&lt;``, so user strings cannot inject markup; ``a < b`` stays."""
-    return _MD_TAG_START.sub("&lt;", str(text))
+    """``text`` made inert for Markdown: every ``<`` that could open raw HTML (``<`` before a letter, ``/``,
+    ``!`` or ``?``, the CommonMark rule) is written as ``&lt;``, so user strings cannot inject markup (``a < b``
+    stays), and links whose target is not a relative path or http(s) (``javascript:``, ``data:``, ``file:``
+    ..., also entity-encoded) lose their link syntax (:func:`_md_neutral_links`)."""
+    return _md_neutral_links(_MD_TAG_START.sub("&lt;", str(text)))
 
 
 def to_markdown(table, path=None):
