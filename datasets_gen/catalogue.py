@@ -30,9 +30,19 @@ import os
 from pathlib import Path
 from typing import NamedTuple
 
-__all__ = ["RealMesh", "find_real_mesh", "real_mesh_catalogue"]
+__all__ = [
+    "RealMesh",
+    "find_real_mesh",
+    "real_mesh_catalogue",
+    "real_mesh_root",
+    "real_mesh_search_path",
+    "real_mesh_hint",
+]
 
 ENV_VAR = "MESHLINES_SHARED_MESHES"
+#: ``../shared/meshes`` beside a source checkout (<repo>/datasets_gen/catalogue.py -> <repo>/../shared/meshes),
+#: the last folder searched
+SOURCE_CHECKOUT_MESHES = Path(__file__).resolve().parents[1].parent / "shared" / "meshes"
 
 
 class RealMesh(NamedTuple):
@@ -125,12 +135,65 @@ _TABLE = (
 )
 
 
-def _default_root():
+def real_mesh_search_path():
+    """The folders searched for the real meshes when no ``root`` is given, in order, with where each comes from.
+
+    1. ``$MESHLINES_SHARED_MESHES`` when the variable is set (``meshlines study run --meshes DIR`` sets it
+       for the run and its workers): the one place looked at, existing or not, so a wrong setting is
+       reported rather than silently replaced;
+    2. otherwise ``meshes/`` and ``../shared/meshes`` under the current directory, then ``../shared/meshes``
+       beside the source checkout (development installs); the first that exists is used.
+
+    Returns
+    -------
+    list of (pathlib.Path, str)
+        Absolute folders and a short description of their origin.
+
+    Examples
+    --------
+    >>> [p.name for p, _ in real_mesh_search_path()][0] in ("meshes", os.path.basename(os.environ.get(ENV_VAR, "")))
+    True
+    """
     env = os.environ.get(ENV_VAR)
     if env:
-        return Path(env).expanduser()
-    # <repo>/datasets_gen/catalogue.py -> <repo>/../shared/meshes
-    return Path(__file__).resolve().parents[1].parent / "shared" / "meshes"
+        return [(Path(env).expanduser().absolute(), f"${ENV_VAR}")]
+    cwd = Path.cwd()
+    out = [(cwd / "meshes", "./meshes"), ((cwd / ".." / "shared" / "meshes").resolve(), "./../shared/meshes")]
+    src = SOURCE_CHECKOUT_MESHES
+    if src not in {p for p, _ in out}:
+        out.append((src, "the source checkout's ../shared/meshes"))
+    return out
+
+
+def real_mesh_root(root=None):
+    """The folder the real meshes are read from: ``root`` when given, else the first existing folder of
+    :func:`real_mesh_search_path` (its first entry when none exists)."""
+    if root is not None:
+        return _resolve_root(root)
+    candidates = real_mesh_search_path()
+    return next((p for p, _ in candidates if p.is_dir()), candidates[0][0])
+
+
+def real_mesh_hint(root=None):
+    """One sentence on where the real meshes were looked for and how to point at them (for skip messages).
+
+    Examples
+    --------
+    >>> print(real_mesh_hint("/nonexistent").split(";")[0])
+    looked in the folder given as root (/nonexistent)
+    """
+    if root is not None:
+        where = f"the folder given as root ({_resolve_root(root)})"
+    else:
+        where = "; ".join(f"{origin} = {p}" for p, origin in real_mesh_search_path())
+    return (
+        f"looked in {where}; put the shared meshes in one of these folders, pass --meshes DIR to "
+        f"'meshlines study run', or set {ENV_VAR}"
+    )
+
+
+def _default_root():
+    return real_mesh_root()
 
 
 def _resolve_root(root):
@@ -148,7 +211,8 @@ def real_mesh_catalogue(root=None):
     ----------
     root : str or os.PathLike, optional
         Folder holding the files. Default: the environment variable ``MESHLINES_SHARED_MESHES`` if set,
-        otherwise ``<repo>/../shared/meshes``.
+        otherwise the first existing of ``./meshes``, ``./../shared/meshes`` (both under the current
+        directory) and the source checkout's ``../shared/meshes`` (see :func:`real_mesh_search_path`).
 
     Returns
     -------
@@ -207,7 +271,7 @@ def find_real_mesh(name, root=None):
         raise ValueError(f"name: unknown real mesh {name!r}; choose one of {names}")
     base = _resolve_root(root)
     file = _TABLE[names.index(name)][1]
-    hint = f"pass root= or set {ENV_VAR} to the folder that holds the shared meshes"
+    hint = real_mesh_hint(root)
     if not base.is_dir():
         raise FileNotFoundError(f"real mesh folder {base} does not exist; {hint}")
     path = base / file

@@ -7,27 +7,34 @@ Built-in subcommands:
   surface curve, print its size, length and total geodesic curvature, and write it as JSON and/or VTK.
 
 Other modules add subcommands (``smooth``, ``lines``, ``study``, ``report``, ``demo`` ...) with
-:func:`register_subcommand`, called when the module is imported. :func:`build_parser` imports every module
-listed in :data:`EXTENSION_MODULES` first, so a new subcommand needs its module there; import errors are
+:func:`register_subcommand`, called when the module is imported. The built-in ones are listed in
+:data:`LAZY_SUBCOMMANDS` with their one-line help, so ``meshlines --help`` and ``meshlines info`` start
+without importing them: :func:`main` imports only the module of the command it runs. Modules listed in
+:data:`EXTENSION_MODULES` (e.g. a plugin's) are imported whenever the parser is built; import errors are
 not hidden. A subcommand's ``run(args)`` returns an exit status (``None`` means 0) and reports bad input by
 raising :class:`CLIError` (or ``ValueError``/``OSError``): :func:`main` turns those into a single line
-``meshlines: error: ...`` on stderr and exit status 2, without a traceback (``--traceback`` shows it).
+``meshlines: error: ...`` on stderr and the exit status of :data:`EXIT_STATUS`, without a traceback
+(``--traceback`` shows it).
 
-This is the only module of the package that prints; subcommands defined elsewhere write through :func:`echo`.
+Conventions every subcommand gets from the parser: ``-o`` is short for ``--out``; ``-q/--quiet`` and
+``-v/--verbose`` are accepted before or after the command (:func:`verbosity`); ``--json`` output is strict
+JSON (``null`` for NaN, :func:`meshlines._json.dumps`).
+
+This is the only module of the package that prints; subcommands defined elsewhere write through :func:`echo`
+(and :func:`note` for progress and notes, silenced by ``-q``).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
-import json
 import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import Any, Callable, Sequence
 
-import numpy as np
+from ._json import dumps
 
 __all__ = [
     "main",
@@ -35,22 +42,85 @@ __all__ = [
     "register_subcommand",
     "Subcommand",
     "SUBCOMMANDS",
+    "LAZY_SUBCOMMANDS",
     "EXTENSION_MODULES",
+    "EXIT_STATUS",
     "CLIError",
     "echo",
+    "note",
+    "verbosity",
+    "trial_exit_status",
 ]
 
-#: Exit status for bad input (the same status argparse uses for usage errors).
+#: Exit status on success; for the commands that run trials (``study run``, ``demo``): every planned trial
+#: ran and is stored as ok.
+EXIT_OK = 0
+#: Exit status when the command failed while working: a missing optional dependency, an I/O error, an
+#: internal error.
+EXIT_ERROR = 1
+#: Exit status for a usage error or invalid input: an unknown command or option, a bad value, a file that
+#: does not exist, an invalid mesh or curve (argparse uses the same status for its usage errors).
 EXIT_USAGE = 2
-#: Exit status when an optional dependency is missing.
-EXIT_MISSING_DEPENDENCY = 1
+#: Exit status when some planned trials failed or timed out (``study run``, ``demo``).
+EXIT_TRIALS_FAILED = 3
+#: Exit status when no planned trial failed but some were skipped (e.g. the real meshes were not found);
+#: they run again by themselves on the next ``study run``.
+EXIT_TRIALS_SKIPPED = 4
+#: Exit status after Ctrl-C (128 + SIGINT, the shell convention).
+EXIT_INTERRUPTED = 130
+#: Exit status when an optional dependency is missing (kept for compatibility: the same as EXIT_ERROR).
+EXIT_MISSING_DEPENDENCY = EXIT_ERROR
 
-#: Modules imported by :func:`build_parser` so that they can register their subcommands.
-EXTENSION_MODULES: list[str] = [
-    "meshlines.methods._cli",
-    "meshlines.reports._commands",
-    "meshlines.reports._draw_commands",
-]
+#: Every exit status with its meaning, as ``meshlines --help`` lists them.
+EXIT_STATUS: dict[int, str] = {
+    EXIT_OK: "success; 'study run' and 'demo': every planned trial ran ok",
+    EXIT_ERROR: "the command failed while working (missing optional dependency, I/O error, internal error)",
+    EXIT_USAGE: "usage error or invalid input (unknown option, bad value, missing file, invalid mesh)",
+    EXIT_TRIALS_FAILED: "'study run', 'demo': some planned trials failed or timed out",
+    EXIT_TRIALS_SKIPPED: "'study run', 'demo': none failed, but some were skipped (e.g. real meshes not "
+    "found); they rerun by themselves next time",
+    EXIT_INTERRUPTED: "interrupted (Ctrl-C)",
+}
+
+#: Built-in subcommands defined in other modules: name -> (module, one-line help). The module is imported
+#: only when its command runs, or by :func:`build_parser` without ``lazy``; the help text here must match the
+#: registration (a test checks it).
+LAZY_SUBCOMMANDS: dict[str, tuple[str, str]] = {
+    "smooth": ("meshlines.methods._cli", "smooth a surface curve (Lawonn et al. 2014)"),
+    "lines": (
+        "meshlines.methods._cli",
+        "extract feature lines (contours, creases, ridges and valleys, demarcating curves, plugins)",
+    ),
+    "report": (
+        "meshlines.reports._commands",
+        "write a report (HTML, Markdown, CSV/LaTeX tables, figures) from a study's results",
+    ),
+    "demo": (
+        "meshlines.reports._commands",
+        "run a small Table 1 study on built-in data and write its report",
+    ),
+    "study": (
+        "meshlines.reports._commands",
+        "run declarative studies (datasets x methods x repetitions) into a results store",
+    ),
+    "draw": (
+        "meshlines.reports._draw_commands",
+        "draw an initial curve by clicking vertices and smooth it interactively (pyvista window)",
+    ),
+    "cut": (
+        "meshlines.reports._draw_commands",
+        "split a mesh along a closed (or boundary-to-boundary) curve into two meshes",
+    ),
+    "gallery": (
+        "meshlines.reports._draw_commands",
+        "smooth one curve over a grid of t and iteration counts and render the overview gallery",
+    ),
+}
+
+#: Modules imported by :func:`build_parser` so that they can register their subcommands (e.g. a plugin's).
+EXTENSION_MODULES: list[str] = []
+
+_VERBOSITY = 0
 
 
 class CLIError(Exception):
@@ -85,11 +155,20 @@ class Subcommand:
     epilog: str | None = None
 
 
-#: Registered subcommands by name, in registration order (the order of ``meshlines --help``).
+#: Registered subcommands by name, in registration order.
 SUBCOMMANDS: dict[str, Subcommand] = {}
 
 
-def register_subcommand(name, help, add_arguments, run, *, description=None, epilog=None, replace=False):
+def register_subcommand(
+    name: str,
+    help: str,
+    add_arguments: Callable[[argparse.ArgumentParser], None],
+    run: Callable[[argparse.Namespace], int | None],
+    *,
+    description: str | None = None,
+    epilog: str | None = None,
+    replace: bool = False,
+) -> Subcommand:
     """Register a subcommand ``meshlines NAME``.
 
     Parameters
@@ -99,7 +178,8 @@ def register_subcommand(name, help, add_arguments, run, *, description=None, epi
     help : str
         One-line summary for ``meshlines --help``.
     add_arguments : callable
-        ``add_arguments(parser)``, given the sub-parser.
+        ``add_arguments(parser)``, given the sub-parser. An option ``--out`` gets the short form ``-o``;
+        ``-q/--quiet`` and ``-v/--verbose`` are added by the parser (read them with :func:`verbosity`).
     run : callable
         ``run(args) -> int or None``.
     description, epilog : str, optional
@@ -135,11 +215,38 @@ def register_subcommand(name, help, add_arguments, run, *, description=None, epi
     return cmd
 
 
-def echo(*lines, err=False):
+def echo(*lines: object, err: bool = False) -> None:
     """Print ``lines`` to stdout (or stderr with ``err=True``); the one output channel for subcommands."""
     stream = sys.stderr if err else sys.stdout
     for line in lines:
         print(line, file=stream)
+
+
+def note(*lines: object) -> None:
+    """Print progress or notes to stderr, unless ``-q`` was given (results go through :func:`echo`)."""
+    if _VERBOSITY >= 0:
+        echo(*lines, err=True)
+
+
+def verbosity() -> int:
+    """The verbosity of the running command: 0 by default, -1 per ``-q``, +1 per ``-v``."""
+    return _VERBOSITY
+
+
+def trial_exit_status(failed: int, skipped: int) -> int:
+    """The exit status of a command that ran trials: :data:`EXIT_TRIALS_FAILED` when ``failed`` planned
+    trials (failed, timed out or not run) exist, else :data:`EXIT_TRIALS_SKIPPED` when ``skipped`` do, else 0.
+
+    Examples
+    --------
+    >>> trial_exit_status(0, 0), trial_exit_status(2, 5), trial_exit_status(0, 1)
+    (0, 3, 4)
+    """
+    if failed:
+        return EXIT_TRIALS_FAILED
+    if skipped:
+        return EXIT_TRIALS_SKIPPED
+    return EXIT_OK
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -147,23 +254,69 @@ def echo(*lines, err=False):
 
 
 class _Parser(argparse.ArgumentParser):
-    """An ``ArgumentParser`` whose usage errors are one line ``meshlines: error: ...`` (exit status 2)."""
+    """An ``ArgumentParser`` whose usage errors are one line ``meshlines: error: ...`` (exit status 2), which
+    accepts ``-q/--quiet`` and ``-v/--verbose`` in every (sub)parser and gives ``--out`` the short ``-o``."""
 
-    def error(self, message):
+    #: Marks parsers that add the global options themselves (subcommands need not add ``--quiet``).
+    adds_global_options = True
+
+    def __init__(self, *args: Any, top_level: bool = False, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        default = 0 if top_level else argparse.SUPPRESS  # a sub-parser must not reset the top level's count
+        self.add_argument(
+            "-q", "--quiet", action="count", default=default, help="less output: no progress or notes"
+        )
+        self.add_argument(
+            "-v", "--verbose", action="count", default=default, help="more output (one line per trial)"
+        )
+
+    def add_argument(self, *args: Any, **kwargs: Any) -> argparse.Action:
+        if "--out" in args and "-o" not in args and "-o" not in self._option_string_actions:
+            args = ("-o", *args)
+        return super().add_argument(*args, **kwargs)
+
+    def error(self, message: str) -> None:  # type: ignore[override]
         hint = f" (see '{self.prog} --help')"
         self.exit(EXIT_USAGE, f"meshlines: error: {message}{hint}\n")
 
 
-def build_parser():
-    """The ``argparse`` parser with every registered subcommand (imports :data:`EXTENSION_MODULES` first)."""
+def _exit_status_text() -> str:
+    return "exit status:\n" + "\n".join(f"  {code:<3d} {text}" for code, text in EXIT_STATUS.items())
+
+
+def _command_order() -> list[str]:
+    builtin = ["info", "curve", *LAZY_SUBCOMMANDS]
+    return builtin + [n for n in SUBCOMMANDS if n not in builtin]
+
+
+def build_parser(*, lazy: bool = False, command: str | None = None) -> argparse.ArgumentParser:
+    """The ``argparse`` parser with every subcommand.
+
+    Parameters
+    ----------
+    lazy : bool, optional
+        Import only the module of ``command`` among :data:`LAZY_SUBCOMMANDS`; the others appear in the
+        help with their one-line summary but take no arguments (default ``False``: import them all).
+    command : str, optional
+        With ``lazy``: the subcommand about to run.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     for mod in EXTENSION_MODULES:
         importlib.import_module(mod)
+    for name, (mod, _help) in LAZY_SUBCOMMANDS.items():
+        if name not in SUBCOMMANDS and (not lazy or name == command):
+            importlib.import_module(mod)
     from . import __version__
 
     parser = _Parser(
         prog="meshlines",
         description="meshlines: lines on triangle meshes (curve smoothing on surfaces, feature lines).",
-        epilog="Run 'meshlines COMMAND --help' for the options of a command.",
+        epilog="Run 'meshlines COMMAND --help' for the options of a command.\n\n" + _exit_status_text(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        top_level=True,
     )
     parser.add_argument("--version", action="version", version=f"meshlines {__version__}")
     parser.add_argument(
@@ -171,12 +324,17 @@ def build_parser():
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for cmd in SUBCOMMANDS.values():
+    for name in _command_order():
+        cmd = SUBCOMMANDS.get(name)
+        if cmd is None:  # a lazy command that is not about to run: listed, never parsed
+            sub.add_parser(name, help=LAZY_SUBCOMMANDS[name][1])
+            continue
+        epilog = (cmd.epilog + "\n\n" if cmd.epilog else "") + _exit_status_text()
         p = sub.add_parser(
             cmd.name,
             help=cmd.help,
             description=cmd.description or cmd.help,
-            epilog=cmd.epilog,
+            epilog=epilog,
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
         cmd.add_arguments(p)
@@ -184,29 +342,64 @@ def build_parser():
     return parser
 
 
-def main(argv=None):
+def _command_word(argv: Sequence[str]) -> str | None:
+    """The subcommand in ``argv``: its first word that is not an option (the top level takes no values)."""
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``) and return the exit status.
 
-    Status 0 on success, 2 for bad input (usage errors, missing or unreadable files, invalid meshes,
-    invalid vertex ids ...), 1 when an optional dependency is missing. Errors are one line on stderr.
+    See :data:`EXIT_STATUS`: 0 on success (for ``study run`` and ``demo``: every planned trial ok), 1 when
+    the command failed while working (a missing optional dependency, an I/O error, an internal error), 2 for
+    usage errors and invalid input (bad options, missing files, invalid meshes, invalid vertex ids ...), 3
+    when planned trials failed or timed out, 4 when some were skipped, 130 on Ctrl-C. Errors are one line on
+    stderr.
     """
-    parser = build_parser()
+    global _VERBOSITY
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(lazy=True, command=_command_word(argv))
     try:
         args = parser.parse_args(argv)
     except SystemExit as e:  # --help, --version and usage errors: argparse has already printed
         return e.code if isinstance(e.code, int) else (0 if e.code is None else EXIT_USAGE)
+    if not hasattr(args, "_run"):  # pragma: no cover - argparse requires the command
+        parser.error("a command is required")
+    previous = _VERBOSITY
+    _VERBOSITY = int(getattr(args, "verbose", 0) or 0) - int(getattr(args, "quiet", 0) or 0)
+    try:
+        return _run(args)
+    finally:
+        _VERBOSITY = previous
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         status = args._run(args)
-    except (CLIError, OSError, ValueError) as e:
+    except KeyboardInterrupt:
+        if args.traceback:
+            raise
+        echo("meshlines: interrupted", err=True)
+        return EXIT_INTERRUPTED
+    except (CLIError, FileNotFoundError, IsADirectoryError, ValueError) as e:
         if args.traceback:
             raise
         echo(f"meshlines: error: {_one_line(e)}", err=True)
         return EXIT_USAGE
-    except ImportError as e:
+    except (ImportError, OSError) as e:
         if args.traceback:
             raise
         echo(f"meshlines: error: {_one_line(e)}", err=True)
-        return EXIT_MISSING_DEPENDENCY
+        return EXIT_ERROR
+    except Exception as e:  # a bug: say so in one line, the traceback is one option away
+        if args.traceback:
+            raise
+        echo(
+            f"meshlines: error: {type(e).__name__}: {_one_line(e)} (an internal error; rerun with --traceback "
+            "and report it)",
+            err=True,
+        )
+        return EXIT_ERROR
     return 0 if status is None else int(status)
 
 
@@ -225,7 +418,11 @@ def _one_line(e):
 
 
 def _add_mesh_argument(p):
-    p.add_argument("mesh", metavar="MESH", help="mesh file (.off, .obj, .ply, .stl, .vtk, .vtp)")
+    p.add_argument(
+        "mesh",
+        metavar="MESH",
+        help="mesh file (.off, .obj, .ply, .stl, .vtk, .vtp; with meshio installed also .vtu, .glb, .msh, ...)",
+    )
     p.add_argument(
         "--weld",
         choices=("auto", "yes", "no"),
@@ -314,6 +511,8 @@ def _genus_text(genus):
         return str(genus[0])
     if len(genus) <= 8:
         return ", ".join(str(g) for g in genus) + "  (per component)"
+    import numpy as np
+
     values, counts = np.unique(np.asarray(genus), return_counts=True)
     return ", ".join(f"{v} x{c}" for v, c in zip(values.tolist(), counts.tolist())) + "  (value x components)"
 
@@ -327,7 +526,7 @@ def _run_info(args):
     s["nonmanifold_reason"] = nonmanifold
     s["degenerate_reason"] = degenerate
     if args.json:
-        echo(json.dumps(s))
+        echo(dumps(s))
         return 0
     genus_text = _genus_text(s["genus"])
     lines = [
@@ -443,7 +642,7 @@ def _run_curve(args):
         curve.to_vtk(args.vtk)
         summary["vtk"] = args.vtk
     if args.json:
-        echo(json.dumps(summary))
+        echo(dumps(summary))
         return 0
     kinds = ", ".join(f"{v} {k}" for k, v in summary["kinds"].items() if v)
     lines = [

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import csv
 import sys
-import json
 
+from meshlines._json import dumps
 from meshlines.cli import (
     CLIError,
     _add_mesh_argument,
@@ -94,7 +94,7 @@ def _run(args):
             w.writeheader()
             w.writerows(res.history)
     if args.json:
-        echo(json.dumps(summary))
+        echo(dumps(summary))
         return 0
     echo(
         f"smoothed             {len(curve)} -> {len(res.curve)} points on {path}",
@@ -264,7 +264,7 @@ def _run_lines(args):
         if args.png:
             drawing_png(mesh, [lines], camera, args.png, hidden=args.hidden, **extra)
     if args.json:
-        echo(json.dumps(summary, default=str))
+        echo(dumps(summary, default=str))
         return 0
     echo(
         f"lines                {args.method} on {path}",

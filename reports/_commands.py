@@ -19,10 +19,15 @@ def _add_demo_arguments(p):
     p.add_argument("--study", default="table1-demo", help="built-in study to run (default table1-demo)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
     p.add_argument("--fresh", action="store_true", help="discard earlier results in the output folder")
+    from meshlines.studies.cli import add_meshes_argument
+
+    add_meshes_argument(p)
 
 
 def _run_demo(args):
+    from meshlines.cli import verbosity
     from meshlines.studies import run_study
+    from meshlines.studies.cli import apply_meshes_argument, exit_status
 
     from .report import write_report
 
@@ -33,7 +38,11 @@ def _run_demo(args):
     store = out / f"{args.study}.sqlite"
     tic = time.perf_counter()
     executor = "serial" if args.workers == 1 else "processes"
-    summary = run_study(args.study, store=store, executor=executor, workers=args.workers, fresh=args.fresh)
+    apply_meshes_argument(args)
+    summary = run_study(
+        args.study, store=store, executor=executor, workers=args.workers, fresh=args.fresh,
+        rerun_skipped=True, progress=verbosity() >= 0, tty=False if verbosity() > 0 else None,
+    )  # fmt: skip
     t_study = time.perf_counter() - tic
     res = write_report(store, None, out / "report", kind="table1", mesh_for_render="replay")
     t_all = time.perf_counter() - tic
@@ -48,7 +57,7 @@ def _run_demo(args):
     )
     for n in res.notes:
         echo(f"note          {n}")
-    return 0
+    return exit_status(summary)
 
 
 def register():

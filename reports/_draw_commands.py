@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
+from meshlines._json import dumps
 from meshlines.cli import (
     CLIError,
     _add_mesh_argument,
@@ -120,8 +120,9 @@ register_subcommand(
     description=(
         "Open a window on a mesh: click vertices to build the initial curve (Dijkstra paths between the\n"
         "picks), move the sliders for t, tau, iterations and the allowable-region rings, and watch the\n"
-        "smoothed curve. Keys: u undo, c close/open the loop, x clear, r allowable region, s save (curves as\n"
-        "JSON and VTK, parameters, screenshot) to --out. --no-window runs the same tool headless."
+        "smoothed curve. Keys: u undo, c close/open the loop, x clear, r allowable region,\n"
+        "g straighten on/off (straighten='sleeve', see --straighten), s save (curves as JSON and VTK,\n"
+        "parameters, screenshot) to --out. --no-window runs the same tool headless."
     ),
     epilog=(
         "examples:\n  meshlines draw aneurysm.off\n"
@@ -171,7 +172,7 @@ def _run_cut(args):
         ],
     }
     if args.json:
-        echo(json.dumps(summary))
+        echo(dumps(summary))
         return 0
     echo(f"cut                  {args.mesh} along {len(res.curve_vertices)} curve points")
     for side, p in zip(("left", "right"), summary["parts"]):
@@ -231,7 +232,7 @@ def _run_gallery(args):
     out.mkdir(parents=True, exist_ok=True)
     caption = f"{Path(args.mesh).name}, {len(curve)}-point initial curve, tau={args.tau}, k={args.rings}"
     g = gallery(mesh, grid, out / "gallery.png", caption=caption, cell_size=tuple(cell))
-    (out / "gallery.json").write_text(json.dumps(rows, indent=2) + "\n")
+    (out / "gallery.json").write_text(dumps(rows, indent=2) + "\n")
     for r in rows:
         echo(f"t={r['t']:<5g} n={r['n']:<4d} K/K0 = {_fmt(r['ratio'])}  ({r['reason']})")
     echo(

@@ -34,7 +34,6 @@ True
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -318,7 +317,9 @@ class DrawController:
             paths[f"{name}_vtk"] = out / f"{stem}_{name}.vtk"
             c.to_vtk(paths[f"{name}_vtk"])
         paths["params"] = out / f"{stem}_params.json"
-        paths["params"].write_text(json.dumps(self.state(), indent=2) + "\n")
+        from meshlines._json import dumps
+
+        paths["params"].write_text(dumps(self.state(), indent=2) + "\n")
         return paths
 
 

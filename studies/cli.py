@@ -10,7 +10,17 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ["add_arguments", "run", "register", "HELP", "DESCRIPTION", "EPILOG"]
+__all__ = [
+    "add_arguments",
+    "add_meshes_argument",
+    "apply_meshes_argument",
+    "exit_status",
+    "run",
+    "register",
+    "HELP",
+    "DESCRIPTION",
+    "EPILOG",
+]
 
 HELP = "run declarative studies (datasets x methods x repetitions) into a results store"
 DESCRIPTION = (
@@ -25,6 +35,7 @@ EPILOG = (
     "  meshlines study run table1-quick --workers 4 --timeout 600\n"
     "  meshlines study run my_study.toml --dask tcp://scheduler:8786 --store results/my.sqlite\n"
     "  meshlines study run smoke --dask-local 2\n"
+    "  meshlines study run feature-lines --meshes ~/data/meshes\n"
     "  meshlines study status smoke\n"
     "  meshlines study export smoke --csv smoke.csv --parquet smoke.parquet"
 )
@@ -67,8 +78,51 @@ def _positive_float(text):
     return v
 
 
+def add_meshes_argument(p):
+    """Add ``--meshes DIR``: the real-mesh folder for this run (see :func:`apply_meshes_argument`)."""
+    p.add_argument(
+        "--meshes",
+        metavar="DIR",
+        help="folder of the real meshes (default: $MESHLINES_SHARED_MESHES, else ./meshes, "
+        "./../shared/meshes or the source checkout's ../shared/meshes, the first that exists)",
+    )
+
+
+def apply_meshes_argument(args):
+    """Point the real-mesh catalogue at ``--meshes DIR`` for this process and the workers it starts.
+
+    Sets ``MESHLINES_SHARED_MESHES`` to the absolute folder (worker processes inherit the environment).
+    A folder that does not exist is a usage error.
+    """
+    folder = getattr(args, "meshes", None)
+    if folder is None:
+        return None
+    from meshlines.datasets_gen.catalogue import ENV_VAR
+
+    path = Path(folder).expanduser().absolute()
+    if not path.is_dir():
+        raise _error(f"--meshes: {folder} is not a folder")
+    os.environ[ENV_VAR] = str(path)
+    return path
+
+
+def exit_status(summary):
+    """The exit status of a finished run (see :data:`meshlines.cli.EXIT_STATUS`): 3 when planned trials
+    failed, timed out or did not run, else 4 when some were skipped, else 0."""
+    from meshlines.cli import trial_exit_status
+
+    # every planned trial stored as skipped was run again in this call, so this call's count is the store's
+    return trial_exit_status(summary.remaining, summary.counts.get("skipped", 0))
+
+
+def _verbosity(args):
+    return int(getattr(args, "verbose", 0) or 0) - int(getattr(args, "quiet", 0) or 0)
+
+
 def add_arguments(parser):
     """Add the ``list``, ``run``, ``status`` and ``export`` actions to ``parser``."""
+    import argparse
+
     sub = parser.add_subparsers(dest="study_command", metavar="ACTION")
     sub.required = True
     sub.add_parser("list", help="list the built-in studies with their descriptions")
@@ -92,7 +146,8 @@ def add_arguments(parser):
     )
     p.add_argument("--store", metavar="PATH", help="results file (default: results/<study>.sqlite)")
     p.add_argument("--rerun-failed", action="store_true", help="run failed and timed-out trials again")
-    p.add_argument("--rerun-skipped", action="store_true", help="run skipped trials again")
+    # skipped trials always run again (they skip at once while their cause remains); kept for old scripts
+    p.add_argument("--rerun-skipped", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--fresh", action="store_true", help="discard the stored results and start over")
     p.add_argument(
         "--timeout",
@@ -100,7 +155,10 @@ def add_arguments(parser):
         metavar="S",
         help="per-trial timeout in seconds (default: the study's, else none)",
     )
-    p.add_argument("--quiet", action="store_true", help="no progress output")
+    add_meshes_argument(p)
+    if not getattr(p, "adds_global_options", False):  # python -m meshlines.studies: a plain ArgumentParser
+        p.add_argument("-q", "--quiet", action="count", default=0, help="no progress output")
+        p.add_argument("-v", "--verbose", action="count", default=0, help="one progress line per trial")
 
     p = sub.add_parser("status", help="show how far a study's results store is")
     p.add_argument("study", metavar="NAME", help="study name or TOML file")
@@ -159,10 +217,12 @@ def _run_run(args):
         executor, workers, address = "serial", 1, None
     else:
         executor, workers, address = "processes", args.workers or os.cpu_count() or 1, None
+    apply_meshes_argument(args)
+    verbosity = _verbosity(args)
     summary = run_study(
         args.study, store=args.store, executor=executor, workers=workers, dask_address=address,
-        timeout=args.timeout, rerun_failed=args.rerun_failed, rerun_skipped=args.rerun_skipped,
-        fresh=args.fresh, progress=not args.quiet,
+        timeout=args.timeout, rerun_failed=args.rerun_failed, rerun_skipped=True,
+        fresh=args.fresh, progress=verbosity >= 0, tty=False if verbosity > 0 else None,
     )  # fmt: skip
     stored = sum(summary.stored.values())
     _echo(
@@ -175,7 +235,13 @@ def _run_run(args):
     )
     if summary.remaining and (summary.stored.get("failed") or summary.stored.get("timeout")):
         _echo(f"see 'meshlines study status {args.study}' for the errors; '--rerun-failed' runs them again")
-    return 0
+    skipped = summary.counts.get("skipped", 0)
+    if skipped:
+        _echo(
+            f"{skipped} trials skipped (see 'meshlines study status {args.study}' for why); they run again by "
+            "themselves on the next 'study run' once the cause is gone"
+        )
+    return exit_status(summary)
 
 
 def _plan_from_store(store, args):
@@ -207,6 +273,10 @@ def _run_status(args):
         counts = store.counts()
         runs = store.runs()
         failures = store.failures()
+        skips = {}
+        for r in store.trial_rows():
+            if r["status"] == "skipped":
+                skips[r["error"]] = skips.get(r["error"], 0) + 1
     lines = [f"study        {meta.get('study')}", f"store        {path}"]
     if study is not None:
         planned = {t.key for t in study.trials()}
@@ -232,6 +302,10 @@ def _run_status(args):
             lines.append(f"  [{status}] {key}: {error}")
         if len(failures) > args.failures:
             lines.append(f"  ... and {len(failures) - args.failures} more")
+    if skips:
+        lines.append(f"skipped      {sum(skips.values())} (they run again on the next 'study run'):")
+        for reason, n in sorted(skips.items(), key=lambda kv: -kv[1])[: max(args.failures, 1)]:
+            lines.append(f"  {n} x {reason}")
     _echo(*lines)
     return 0
 

@@ -333,7 +333,7 @@ def real_mesh(rng, *, mesh, control_vertices, closed=False, weld=None, root=None
     weld : bool, optional
         Merge vertices with equal positions (``None``: only for STL soups).
     root : str, optional
-        Folder holding the files (default: ``MESHLINES_SHARED_MESHES`` or ``<repo>/../shared/meshes``).
+        Folder holding the files (default: :func:`meshlines.datasets_gen.catalogue.real_mesh_root`).
 
     Returns
     -------
@@ -354,9 +354,9 @@ def real_mesh(rng, *, mesh, control_vertices, closed=False, weld=None, root=None
     folder = rows[0].path.parent if rows else Path(root or ".")
     path = next((r.path for r in rows if mesh in (r.name, r.file)), folder / str(mesh))
     if not folder.is_dir():
-        raise SkipTrial(f"real mesh folder {folder} is absent (set MESHLINES_SHARED_MESHES or pass root)")
+        raise SkipTrial(f"real mesh folder {folder} is absent: {dg.catalogue.real_mesh_hint(root)}")
     if not path.is_file():
-        raise SkipTrial(f"real mesh {mesh!r}: file {path} is absent")
+        raise SkipTrial(f"real mesh {mesh!r}: file {path} is absent ({dg.catalogue.real_mesh_hint(root)})")
     m = Mesh.from_file(path, weld=weld)
     curve = dijkstra_curve(m, [int(v) for v in control_vertices], closed=bool(closed))
     return Problem(m, curve, h=None, info={"file": path.name})
@@ -454,10 +454,7 @@ def _real_mesh_path(name, root):
     folder = rows[0].path.parent if rows else Path(root or ".")
     path = next((r.path for r in rows if name in (r.name, r.file)), folder / str(name))
     if not folder.is_dir():
-        raise SkipTrial(
-            f"real mesh folder {folder} is absent: put the shared meshes there, set MESHLINES_SHARED_MESHES "
-            "or pass the dataset parameter root"
-        )
+        raise SkipTrial(f"real mesh folder {folder} is absent: {dg.catalogue.real_mesh_hint(root)}")
     if not path.is_file():
         raise SkipTrial(f"real mesh {name!r}: file {path} is absent (dataset parameter root = {folder})")
     return path
@@ -628,7 +625,7 @@ def benchmark_curve(rng, *, mesh, n_control=5, closed=False, root=None, weld=Non
         Number of control vertices (>= 2, >= 3 when closed).
     closed : bool, optional
     root : str, optional
-        Folder holding the mesh files (default ``MESHLINES_SHARED_MESHES`` or ``<repo>/../shared/meshes``).
+        Folder holding the mesh files (default: :func:`meshlines.datasets_gen.catalogue.real_mesh_root`).
     weld : bool, optional
         Merge vertices with equal positions (``None``: only for STL soups).
 

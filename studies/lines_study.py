@@ -145,7 +145,7 @@ def line_real_mesh(rng, *, mesh, view=DEFAULT_VIEW, width=512, root=None):
     if row is None:
         raise ValueError(f"mesh: {mesh!r} is not in the real-mesh catalogue: {[r.name for r in rows]}")
     if not row.exists:
-        raise SkipTrial(f"real mesh {mesh!r}: file {row.path} is absent")
+        raise SkipTrial(f"real mesh {mesh!r}: file {row.path} is absent ({dg.catalogue.real_mesh_hint(root)})")
     from meshlines._validation import MeshError
 
     # line extraction needs consistent orientation, not manifold vertices: a scan with a few pinched vertices

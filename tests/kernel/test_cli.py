@@ -411,3 +411,105 @@ def test_smooth_straighten_option(sphere_off, capsys):
     assert fast["length_after"] < plain["length_after"]
     assert cli.main(base + ["--straighten", "funnel"]) != 0
     assert "straighten" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------------------------------------------------
+# conventions: lazy start-up, -o, -q/-v, strict JSON, help texts
+
+
+def test_lazy_subcommands_match_their_registration():
+    """The one-line help of every lazily imported built-in command is the registered one, and its module
+    registers it (so ``meshlines --help`` without imports says the same as with them)."""
+    cli.build_parser()  # imports every module
+    for name, (module, help_text) in cli.LAZY_SUBCOMMANDS.items():
+        assert module in sys.modules, module
+        cmd = cli.SUBCOMMANDS[name]
+        assert cmd.help == help_text, name
+    # each module registers the commands listed for it (checked in a fresh interpreter, one module at a time)
+    for module in sorted({m for m, _ in cli.LAZY_SUBCOMMANDS.values()}):
+        names = sorted(n for n, (m, _) in cli.LAZY_SUBCOMMANDS.items() if m == module)
+        code = f"import json, {module}; from meshlines.cli import SUBCOMMANDS; print(json.dumps(list(SUBCOMMANDS)))"
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+        assert set(names) <= set(json.loads(r.stdout)), (module, names, r.stdout + r.stderr)
+
+
+def test_help_and_info_start_without_the_heavy_modules(grid_off):
+    """``meshlines --help`` imports neither NumPy nor a subcommand module; ``meshlines info`` no SciPy or
+    numba (their imports dominated the start-up; the times are in BENCHMARKS.md)."""
+    code = (
+        "import sys; from meshlines.cli import main, LAZY_SUBCOMMANDS; import io, contextlib\n"
+        "with contextlib.redirect_stdout(io.StringIO()): rc = main(sys.argv[1:])\n"
+        "mods = {m.split('.')[0] for m in sys.modules} | set(sys.modules)\n"
+        "print(rc, sorted(m for m in mods if m in ('numpy', 'scipy', 'numba', 'matplotlib', 'pyvista')"
+        " or m in {v[0] for v in LAZY_SUBCOMMANDS.values()}))"
+    )
+    r = subprocess.run([sys.executable, "-c", code, "--help"], capture_output=True, text=True, timeout=120)
+    assert r.stdout.split(None, 1) == ["0", "[]\n"], r.stdout + r.stderr
+    r = subprocess.run(
+        [sys.executable, "-c", code, "info", str(grid_off[0])], capture_output=True, text=True, timeout=120
+    )
+    assert r.stdout.strip() == "0 ['numpy']", r.stdout + r.stderr
+
+
+def test_every_out_option_has_the_short_form():
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, type(parser._subparsers._group_actions[0])))
+    seen = 0
+    for name, p in sub.choices.items():
+        for action in p._actions:
+            if "--out" in action.option_strings:
+                assert "-o" in action.option_strings, name
+                seen += 1
+    assert seen >= 7  # curve, smooth, lines, report, demo, draw, cut, gallery
+
+
+def test_short_out_and_global_quiet_verbose(sphere_off, tmp_path, monkeypatch, capsys):
+    path = sphere_off[0]
+    out = tmp_path / "c.json"
+    assert cli.main(["curve", str(path), "--vertices", "0,5", "-o", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["out"] == str(out) and out.is_file()
+
+    monkeypatch.setattr(cli, "SUBCOMMANDS", dict(cli.SUBCOMMANDS))
+    cli.register_subcommand(
+        "level", "print the verbosity", lambda p: None, lambda a: cli.echo(cli.verbosity())
+    )
+    cli.register_subcommand("chatty", "a note", lambda p: None, lambda a: cli.note("working"))
+    for argv, level in [([], 0), (["-q"], -1), (["-v"], 1), (["-vv"], 2), (["-q", "-v", "-v"], 1)]:
+        assert cli.main([*argv, "level"]) == 0 and capsys.readouterr().out == f"{level}\n", argv
+        assert cli.main(["level", *argv]) == 0 and capsys.readouterr().out == f"{level}\n", argv
+    assert cli.verbosity() == 0  # reset after the command
+    assert cli.main(["chatty"]) == 0 and capsys.readouterr().err == "working\n"
+    assert cli.main(["chatty", "--quiet"]) == 0 and capsys.readouterr().err == ""
+
+
+def test_json_output_is_strict(tmp_path, flat_grid, write_off, capsys):
+    """A straight curve on a plane has K0 = 0, so K/K0 is NaN: printed and written as null, not NaN."""
+    V, F = flat_grid(5)
+    path = write_off(tmp_path / "flat.off", V, F)
+    out = tmp_path / "s.json"
+    assert cli.main(["smooth", str(path), "--vertices", "0,5", "--json", "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+
+    def strict(s):
+        return json.loads(s, parse_constant=lambda c: pytest.fail(f"non-standard JSON constant {c}"))
+
+    assert strict(text)["ratio"] is None and strict(text)["K0"] == 0.0
+    assert strict(out.read_text())["meta"]["ratio"] is None
+
+
+def test_strict_dumps_converts_numpy_and_non_finite_values():
+    from meshlines._json import dumps
+
+    doc = {"a": np.float64("nan"), "b": [np.inf, -np.inf, 1.5], "c": np.arange(3), "d": (np.int32(2), None)}
+    assert json.loads(dumps(doc)) == {"a": None, "b": [None, None, 1.5], "c": [0, 1, 2], "d": [2, None]}
+    assert json.loads(dumps({1: Path("x")})) == {"1": "x"}
+    with pytest.raises(TypeError, match="object"):
+        dumps({"x": object()})
+    assert json.loads(dumps({"x": object()}, default=lambda o: "obj")) == {"x": "obj"}
+
+
+def test_draw_help_names_every_key(capsys):
+    assert cli.main(["draw", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    for key in ("u undo", "c close", "x clear", "r allowable region", "g straighten", "s save"):
+        assert key in text, key
