@@ -89,6 +89,20 @@ def auto_camera(V, points, normals, view_angle=30.0, margin=1.25):
     return [tuple(focal + dist * direction), tuple(focal), tuple(up)]
 
 
+def _as_mesh(mesh):
+    from meshlines import Mesh
+
+    return mesh if isinstance(mesh, Mesh) else Mesh(*mesh, allow_degenerate=True, allow_nonmanifold=True)
+
+
+def _panel_camera(mesh, pts, nrm, regions, *, camera, size):
+    """A fitted camera for curve points on ``mesh`` keeping ``regions`` (points) in the frame."""
+    from .figures import fit_view
+
+    region = np.vstack(regions) if regions else None
+    return fit_view(_as_mesh(mesh), pts, nrm, region=region, camera=camera, size=size)
+
+
 def render_panels(
     panels,
     path,
@@ -101,6 +115,13 @@ def render_panels(
     thickness=1.5,
     notes=None,
     labels=True,
+    view="auto",
+    rings=2,
+    transparent=False,
+    formats=("png",),
+    dpi=None,
+    export=True,
+    legend=None,
 ):
     """Render a grid of panels and compose them into one PNG.
 
@@ -110,20 +131,24 @@ def render_panels(
         ``{(row label, column label): panel}``, rows and columns in order of first appearance. A panel is a
         dict with ``mesh`` (a Mesh or ``(V, F)``), ``curves`` (``{label: curve}``; labels containing
         ``initial``, ``smoothed`` or ``spline`` get the paper's red, green and blue) and optionally
-        ``colors`` (``{label: colour}``), ``camera`` (as in :func:`~meshlines.reports.render_curves`) and
-        ``title`` (printed above the panel).
-        ``None`` leaves a cell empty.
+        ``colors`` (``{label: colour}``), ``camera`` (as in :func:`~meshlines.reports.render_curves`, or a
+        view name of :data:`~meshlines.reports.figures.NAMED_VIEWS`), ``title`` (printed above the panel),
+        ``edges`` (draw the mesh edges), ``focus`` (curves the camera frames instead of all, for close-ups),
+        ``margin`` and ``parts`` (``[(V, F, colour)]`` drawn instead of the mesh, e.g. the two sides of a
+        cut). ``None`` leaves a cell empty.
     path : str or os.PathLike
-        The grid PNG; the panels go to ``<stem>_cells/<row>__<column>.png`` beside it.
+        The grid PNG; the panels go to ``<stem>_cells/<row>__<column>.png`` beside it, their curves (JSON and
+        VTK) to ``<stem>_curves/`` and, with ``formats`` svg/pdf, vector drawings of the curves (hidden parts
+        removed) to ``<stem>_vector/``.
     caption : str, optional
         Provenance (study, parameters, seed) printed under the grid.
     title : str, optional
     cell_size : (int, int), optional
         Pixels per panel.
     camera : {"cell", "row", "grid"}, optional
-        ``"cell"``: each panel fits its own camera (:func:`auto_camera`); ``"row"``: panels of a row share one
-        camera fitted to all their curves (for the same mesh at several parameters); ``"grid"``: one camera
-        for all panels. A panel's own ``camera`` wins.
+        ``"cell"``: each panel fits its own camera; ``"row"``: panels of a row share one camera fitted to all
+        their curves (for the same mesh at several parameters); ``"grid"``: one camera for all panels. A
+        panel's own ``camera`` wins.
     lift : float, optional
         Curves float ``lift`` mean edge lengths above the surface.
     thickness : float, optional
@@ -133,6 +158,20 @@ def render_panels(
     labels : bool, optional
         Print the row labels left of the grid and the column labels above its first row (default). A
         panel's own ``title`` is printed above it in any case.
+    view : str, optional
+        How fitted cameras choose their direction: ``"auto"`` (the view that sees most of the curves),
+        ``"mesh"`` (frame the whole mesh) or a name of :data:`~meshlines.reports.figures.NAMED_VIEWS`.
+    rings : int, optional
+        Allowable-region rings around the curves kept in the frame (default 2, the method's default).
+    transparent : bool, optional
+    formats : sequence of {"png", "svg", "pdf"}, optional
+        The grid also as SVG/PDF, and per panel a vector drawing of its curves.
+    dpi : int, optional
+        Resolution of the grid image.
+    export : bool, optional
+        Write the curves of every panel (JSON surface points and VTK) beside the figure.
+    legend : list of (str, str), optional
+        A colour key ``[(label, colour)]`` under the title (default: from the curve labels present).
 
     Returns
     -------
@@ -146,7 +185,7 @@ def render_panels(
         No off-screen OpenGL context.
     """
     from .plots import _mpl
-    from .render import _check_window, _normalise_camera, _plot, _prepare, _pyvista
+    from .render import _check_window, _named_curves, _normalise_camera, _plot, _prepare, _pyvista, _shot
 
     if camera not in ("cell", "row", "grid"):
         raise ValueError(f"camera: unknown option {camera!r}; choose 'cell', 'row' or 'grid'")
@@ -177,15 +216,41 @@ def render_panels(
         )
     if not prepared:
         raise ValueError("panels: every panel is None; nothing to render")
+
+    def focus_of(key):
+        """(points, normals, [allowable-region points]) the camera of a panel frames."""
+        from .figures import region_points
+
+        panel, prep = prepared[key]
+        fp = panel.get("focus_points")
+        if fp is not None:  # a close-up: frame these points only (no allowable region)
+            sub = _prepare(panel["mesh"], {"focus": np.asarray(fp, float)}, None, lift, None)
+            return sub[3], sub[4], []
+        foc = panel.get("focus")
+        curves = [panel["curves"][k] for k in foc] if foc else list(panel["curves"].values())
+        region = [region_points(_as_mesh(panel["mesh"]), curves, rings)] if rings else []
+        if not foc:
+            return prep[3], prep[4], region
+        sub = _prepare(panel["mesh"], {k: panel["curves"][k] for k in foc}, None, lift, None)
+        return sub[3], sub[4], region
+
     cams, radii = {}, {}
     if camera in ("row", "grid"):
         for r in rows if camera == "row" else [None]:
-            keys = [k for k in prepared if camera == "grid" or k[0] == r]
+            keys = [
+                k
+                for k in prepared
+                if (camera == "grid" or k[0] == r)
+                and prepared[k][0].get("camera") is None
+                and prepared[k][0].get("focus_points") is None
+            ]
             if not keys:
                 continue
-            pts = np.vstack([prepared[k][1][3] for k in keys])
-            nrm = np.vstack([prepared[k][1][4] for k in keys])
-            cam = auto_camera(prepared[keys[0]][1][0], pts, nrm, margin=_MARGIN)
+            got = [focus_of(k) for k in keys]
+            pts = np.vstack([g[0] for g in got])
+            nrm = np.vstack([g[1] for g in got])
+            regions = [x for g in got for x in g[2]]
+            cam = _panel_camera(prepared[keys[0]][0]["mesh"], pts, nrm, regions, camera=view, size=cell_size)
             rad = max(prepared[k][1][5] for k in keys)
             for k in keys:
                 cams[k] = cam
@@ -193,30 +258,58 @@ def render_panels(
     path = Path(path)
     cell_dir = path.with_name(path.stem + "_cells")
     cell_dir.mkdir(parents=True, exist_ok=True)
-    cells = {}
-    for key, (panel, (V, F, scene, pts, nrm, radius)) in prepared.items():
-        cam = _normalise_camera(panel.get("camera"))
+    cells, used_names = {}, set()
+    vec = [f for f in formats if f in ("svg", "pdf")]
+    for key, (panel, (V, F, scene, _pts, _nrm, radius)) in prepared.items():
+        own = panel.get("camera")
+        cam = None if own is None or isinstance(own, str) else _normalise_camera(own)
         if cam is None:
-            cam = cams.get(key) or auto_camera(V, pts, nrm, margin=_MARGIN)
-        out = cell_dir / f"{_slug(key[0])}__{_slug(key[1])}.png"
-        p = _plot(pv, V, F, scene, radii.get(key, radius), cam, cell_size, "", False, None)
-        try:
-            p.screenshot(str(out))
-        finally:
-            p.close()
-        cells[key] = out
+            cam = cams.get(key)
+        if cam is None:
+            fp, fn, fc = focus_of(key)
+            cam = _panel_camera(panel["mesh"], fp, fn, fc, camera=own or view, size=cell_size)
+        name = f"{_slug(key[0])}__{_slug(key[1])}"
+        while name in used_names:  # two labels that slug alike must not overwrite each other's file
+            name += "_"
+        used_names.add(name)
+        out = cell_dir / f"{name}.png"
+        rad = radii.get(key, radius) * float(panel.get("tube", 1.0))
+        p = _plot(pv, V, F, scene, rad, cam, cell_size, "", bool(panel.get("edges")), None,
+                  parts=panel.get("parts"))  # fmt: skip
+        cells[key] = _shot(p, out, transparent)
+        curves = {k: c for k, c in panel["curves"].items() if hasattr(c, "points")}
+        if export and curves:
+            from .figures import export_curves
+
+            export_curves(curves, path.with_name(path.stem + "_curves"), prefix=f"{name}__")
+        if vec and curves and panel.get("parts") is None:
+            from meshlines import Mesh
+
+            from .figures import vector_drawing
+
+            m = panel["mesh"]
+            m = m if isinstance(m, Mesh) else Mesh(*m, allow_degenerate=True, allow_nonmanifold=True)
+            vector_drawing(m, curves, cam, path.with_name(path.stem + "_vector") / name, formats=vec,
+                           transparent=transparent, title=f"{key[0]} · {key[1]}", size=cell_size)  # fmt: skip
 
     titles = {k: panel.get("title") for k, (panel, _) in prepared.items() if panel.get("title")}
+    if legend is None:
+        seen = {}
+        for panel, _prep in prepared.values():
+            for label, _, col in _named_curves(panel["curves"], panel.get("colors")):
+                seen.setdefault(label, col)
+        legend = list(seen.items())
     compose_grid(
         cells, rows, cols, path, present=set(panels), cell_size=cell_size, caption=caption, title=title,
-        notes=notes, titles=titles, labels=labels,
+        notes=notes, titles=titles, labels=labels, legend=legend, transparent=transparent, formats=formats,
+        dpi=dpi,
     )  # fmt: skip
     return PanelsResult(path, cells)
 
 
 def compose_grid(
     cells, rows, cols, path, *, present=None, cell_size=(400, 300), caption="", title="", notes=None,
-    titles=None, labels=True,
+    titles=None, labels=True, legend=None, transparent=False, formats=("png",), dpi=None,
 ):  # fmt: skip
     """Compose cell images into one labelled grid PNG (matplotlib, at most 8 inches wide).
 
@@ -237,6 +330,13 @@ def compose_grid(
         ``{(row, column): text}`` under / above a cell.
     labels : bool, optional
         Print the row and column labels.
+    legend : list of (str, str), optional
+        A colour key ``[(label, colour)]`` under the title.
+    transparent : bool, optional
+    formats : sequence of {"png", "svg", "pdf"}, optional
+        Also write the grid in these formats (same stem).
+    dpi : int, optional
+        Resolution (default: near the cells' own).
     """
     from .plots import _mpl
     from .render import _image_cell
@@ -248,23 +348,31 @@ def compose_grid(
     notes = notes or {}
     aspect = cell_size[1] / cell_size[0]
     label_w = (0.25 + 0.065 * max(len(str(r)) for r in rows)) if labels else 0.1
-    width = min(8.0, 2.4 * len(cols) + label_w)
+    width = min(12.0, 2.6 * len(cols) + label_w)
     cell_w = (width - label_w - 0.1) / len(cols)
     has_notes = bool(notes)
-    cell_h = cell_w * aspect + (0.18 if has_notes else 0.0)
+    n_title_lines = max((str(t).count("\n") + 1 for t in titles.values()), default=1)
+    title_h = 0.13 * n_title_lines + 0.05 if titles else 0.0
+    n_note_lines = max((str(t).count("\n") + 1 for t in notes.values()), default=1)
+    note_h = 0.11 * n_note_lines + 0.07 if has_notes else 0.0
+    cell_h = cell_w * aspect + note_h + title_h
     cap_h = 0.0
     if caption:
         import textwrap
 
         caption = textwrap.fill(str(caption), width=max(40, int(width * 17)))
         cap_h = 0.13 * (caption.count("\n") + 1) + 0.1
-    top_h = (0.3 if labels or titles else 0.1) + (0.3 if title else 0.0)
+    top_h = (0.3 if labels else 0.1) + (0.3 if title else 0.0) + (0.25 if legend else 0.0) + title_h
     height = cell_h * len(rows) + top_h + cap_h + 0.1
-    dpi = int(min(200, max(72, cell_size[0] / cell_w)))
+    dpi = dpi or int(min(200, max(72, cell_size[0] / cell_w)))
     fig = Figure(figsize=(width, height), dpi=dpi)
     FigureCanvasAgg(fig)
     if title:
         fig.suptitle(title, fontsize=10, y=1.0 - 0.12 / height, va="top")
+    if legend:
+        from .render import _legend
+
+        _legend(fig, legend, 1.0 - (0.12 + (0.3 if title else 0.0) + 0.05) / height)
     gs = fig.add_gridspec(
         len(rows),
         len(cols),
@@ -273,7 +381,7 @@ def compose_grid(
         top=1.0 - top_h / height,
         bottom=(cap_h + 0.05) / height,
         wspace=0.03,
-        hspace=(0.12 if has_notes else 0.03) + (0.12 if titles else 0.0),
+        hspace=(note_h + title_h + 0.03) / (cell_w * aspect),
     )
     for i, r in enumerate(rows):
         for j, c in enumerate(cols):
@@ -285,7 +393,7 @@ def compose_grid(
             if (r, c) in notes:
                 ax.set_xlabel(str(notes[(r, c)]), fontsize=6, color="#333333", labelpad=1)
             if (r, c) in titles:
-                ax.set_title(str(titles[(r, c)]), fontsize=7)
+                ax.set_title(str(titles[(r, c)]), fontsize=6.5, pad=2)
             elif labels and i == 0:
                 ax.set_title(str(c), fontsize=8)
             if labels and j == 0:
@@ -293,5 +401,8 @@ def compose_grid(
     if caption:
         fig.text(0.01, 0.01, caption, fontsize=6.5, color="#444444", ha="left", va="bottom")
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, facecolor="white")
+    fig.savefig(path, dpi=dpi, facecolor="none" if transparent else "white", transparent=transparent)
+    for fmt in formats:
+        if fmt in ("svg", "pdf"):
+            fig.savefig(path.with_suffix("." + fmt), dpi=dpi, format=fmt, transparent=transparent)
     return path

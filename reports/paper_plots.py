@@ -38,6 +38,7 @@ def plot_histories(
     dpi=100,
     ylim=None,
     share_y=True,
+    end_labels=None,
 ):
     """Per-iteration values in a grid of panels, one line per configuration.
 
@@ -63,6 +64,9 @@ def plot_histories(
     dpi : int, optional
     ylim : (float, float), optional
     share_y : bool, optional
+    end_labels : dict, optional
+        ``{line label: text}`` written at the end of that line (moved apart vertically so they do not
+        overlap); these lines are left out of the legend.
 
     Returns
     -------
@@ -91,7 +95,9 @@ def plot_histories(
     targets = targets or {}
     labels_seen = {}
     colours = {}
+    end_labels = end_labels or {}
     for ax, (panel, lines) in zip(axes, series.items(), strict=False):
+        ends = []
         for label, value in lines.items():
             runs = _as_runs(value)
             if not runs:
@@ -107,10 +113,16 @@ def plot_histories(
                 ax.fill_between(
                     x, np.nanmin(Y, axis=0), np.nanmax(Y, axis=0), color=st["color"], alpha=0.15, lw=0
                 )
-            ax.plot(x, np.nanmean(Y, axis=0), label=None if label in labels_seen else str(label), **st)
+            mean = np.nanmean(Y, axis=0)
+            in_legend = label not in labels_seen and label not in end_labels
+            ax.plot(x, mean, label=str(label) if in_legend else None, **st)
             labels_seen[label] = True
+            if label in end_labels:
+                ends.append((float(mean[-1]), float(x[-1]), str(end_labels[label]), st["color"]))
             if label in targets and targets[label] is not None:
                 ax.axhline(float(targets[label]), color=st["color"], ls=":", lw=0.9, alpha=0.8)
+        if ends:
+            _place_end_labels(ax, ends)
         ax.set_title(str(panel), fontsize=9)
         ax.set_xlabel(xlabel, fontsize=8)
         ax.tick_params(labelsize=7)
@@ -130,6 +142,23 @@ def plot_histories(
     if handles:
         axes[0].legend(handles, labels, fontsize=6.5, loc="best", ncol=2 if len(labels) > 6 else 1)
     return _save(fig, path, dpi)
+
+
+def _place_end_labels(ax, ends, *, gap=0.07):
+    """Write ``[(y, x, text, colour)]`` right of the line ends, at least ``gap`` of the y range apart."""
+    lo, hi = ax.get_ylim()
+    lo = min(lo, min(e[0] for e in ends))
+    hi = max(hi, max(e[0] for e in ends))
+    step = gap * (hi - lo or 1.0)
+    placed = []
+    for y, x, text, col in sorted(ends):
+        yy = y if not placed or y >= placed[-1] + step else placed[-1] + step
+        placed.append(yy)
+        ax.annotate(text, (x, y), xytext=(x + 0.02 * (ax.get_xlim()[1] - ax.get_xlim()[0]), yy),
+                    textcoords="data", fontsize=6, color=col, va="center",
+                    arrowprops={"arrowstyle": "-", "color": col, "lw": 0.5})  # fmt: skip
+    xl = ax.get_xlim()
+    ax.set_xlim(xl[0], xl[1] + 0.18 * (xl[1] - xl[0]))
 
 
 def plot_category_means(
@@ -214,8 +243,11 @@ def plot_category_means(
         size = (8.0, min(24.0, 1.4 + 2.4 * len(metrics)))
     fig = _figure(size, dpi, title, caption)
     axes = np.atleast_1d(fig.subplots(len(metrics), 1, sharex=True, squeeze=False)).ravel()
-    span = (max(xpos.values()) - min(xpos.values())) or 1.0
-    width = 0.6 * (span / max(len(cats) - 1, 1)) if numeric else 0.6
+    # numeric categories are drawn at their exact values (no sideways offsets that would suggest other t
+    # values); series are told apart by colour, marker and line style. Text categories get small offsets.
+    markers = ("o", "s", "^", "D", "v", "P", "X", "*")
+    styles = ("-", "--", "-.", ":")
+    width = 0.0 if numeric else 0.6
     for ax, m in zip(axes, metrics, strict=True):
         for k, h in enumerate(hues):
             sel = [r for r in rows if (r.get(hue) if hue else "") == h and r.get(category) in xpos]
@@ -231,11 +263,13 @@ def plot_category_means(
                 x,
                 y,
                 yerr=err,
-                fmt="o-" if numeric else "o",
+                fmt=markers[k % len(markers)] + (styles[(k // len(_CYCLE)) % len(styles)] if numeric else ""),
                 color=color,
                 ms=4,
+                mfc="none" if k % 2 else color,
                 capsize=2,
                 lw=1,
+                alpha=0.9,
                 label=str(h) if hue else None,
             )
         ref = references.get(m) or {}
@@ -247,7 +281,10 @@ def plot_category_means(
         ax.tick_params(labelsize=7)
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel(category, fontsize=8)
-    if not numeric:
+    if numeric:
+        axes[-1].set_xticks([xpos[c] for c in cats])
+        axes[-1].set_xticklabels([f"{c:g}" for c in cats], fontsize=7)
+    else:
         axes[-1].set_xticks([xpos[c] for c in cats])
         axes[-1].set_xticklabels(
             [str(c) for c in cats],
@@ -256,5 +293,5 @@ def plot_category_means(
             ha="right" if len(cats) > 4 else "center",
         )
     if hue or references:
-        axes[0].legend(fontsize=7, loc="best")
+        axes[0].legend(fontsize=6.5, loc="best", ncol=2 if len(hues) > 4 else 1)
     return _save(fig, path, dpi)

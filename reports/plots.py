@@ -77,13 +77,59 @@ def _save(fig, path, dpi):
     return path
 
 
+#: Colours of the known methods: the paper's green (smoothed) and blue (spline); the other baselines get
+#: colours that are neither.
+METHOD_COLORS = {
+    "lawonn2014": PAPER_COLORS["smoothed"],
+    "bspline_matched": "#08306b",
+    "bspline_lscm": PAPER_COLORS["spline"],
+    "manifold_spline": "#9467bd",
+    "laplacian": "#ff7f0e",
+    "edgeflip_geodesic": "#7f7f7f",
+}
+_OTHER = ("#8c564b", "#e377c2", "#bcbd22", "#17becf", "#7f7f7f")
+
+
 def _color_for(name, i):
     low = name.lower()
+    if low in METHOD_COLORS:
+        return METHOD_COLORS[low]
     if "spline" in low:
         return PAPER_COLORS["spline"]
     if low.startswith("lawonn"):
         return PAPER_COLORS["smoothed"]
-    return _CYCLE[i % len(_CYCLE)]
+    return _OTHER[i % len(_OTHER)]
+
+
+def _place_labels(fig, ax, points, texts, *, fontsize=6):
+    """Annotate ``points`` with ``texts`` so the labels neither overlap each other nor the points: each label
+    takes the first of 16 offsets (growing rings around its point) whose box is free, else is left out and
+    its text returned (for a key under the plot)."""
+    renderer = fig.canvas.get_renderer()
+    fig.canvas.draw()
+    placed, left_out = [], []
+    trans = ax.transData
+    marks = [trans.transform(p) for p in points]
+    offsets = [(dx * r, dy * r) for r in (5, 11, 18) for dx, dy in
+               ((1, 1), (1, -1), (-1, 1), (-1, -1), (1.4, 0), (-1.4, 0))]  # fmt: skip
+    for (x, y), text in zip(points, texts, strict=True):
+        done = False
+        for dx, dy in offsets:
+            far = abs(dx) > 6 or abs(dy) > 6
+            ann = ax.annotate(text, (x, y), xytext=(dx, dy), textcoords="offset points", fontsize=fontsize,
+                              color="#333333", ha="left" if dx >= 0 else "right",
+                              va="bottom" if dy >= 0 else "top",
+                              arrowprops={"arrowstyle": "-", "lw": 0.4, "color": "#999"} if far else None)  # fmt: skip
+            bb = ann.get_window_extent(renderer).expanded(1.05, 1.1)
+            clash = any(bb.overlaps(o) for o in placed) or any(bb.contains(mx, my) for mx, my in marks)
+            if not clash and ax.bbox.contains(bb.x0, bb.y0) and ax.bbox.contains(bb.x1, bb.y1):
+                placed.append(bb)
+                done = True
+                break
+            ann.remove()
+        if not done:
+            left_out.append(text)
+    return left_out
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -103,8 +149,10 @@ def _relative_curve(hist):
     it = np.array([float(h.get("iteration", i)) for i, h in enumerate(hist)])
     K = np.array([to_float(h["K"]) for h in hist])
     K0 = K[0]
-    if not (math.isfinite(K0) and K0 > 0):
-        raise ValueError(f"histories: the initial K (iteration {it[0]:g}) must be finite and > 0, got {K0!r}")
+    if not (math.isfinite(K0) and K0 >= 0):
+        raise ValueError(f"histories: the initial K (iteration {it[0]:g}) must be finite and >= 0, got {K0!r}")
+    if K0 == 0:  # an initial curve that is already geodesic: K/K0 is undefined, the run is left out
+        return None
     return it, K / K0
 
 
@@ -174,11 +222,20 @@ def plot_convergence(
         histories = {f"run {i + 1}": h for i, h in enumerate(histories)}
     if not histories:
         raise ValueError("histories: nothing to plot (empty)")
+    curves_of, n_zero = {}, 0
+    for label, value in histories.items():
+        curves = [_relative_curve(_history_of(h)) for h in _runs(value)]
+        n_zero += sum(c is None for c in curves)
+        curves_of[label] = [c for c in curves if c is not None]
+    if n_zero:  # said under the plot: K/K0 is undefined for a curve that is already geodesic
+        left = f"{n_zero} run(s) with K0 = 0 (initial curve already geodesic) left out"
+        caption = f"{caption} · {left}" if caption else left
     fig = _figure(size, dpi, title, caption)
     ax = fig.add_subplot()
-    for i, (label, value) in enumerate(histories.items()):
+    for i, (label, curves) in enumerate(curves_of.items()):
         color = _CYCLE[i % len(_CYCLE)]
-        curves = [_relative_curve(_history_of(h)) for h in _runs(value)]
+        if not curves:
+            continue
         if len(curves) == 1:
             it, y = curves[0]
             ax.plot(it, y, "-o", color=color, ms=3, lw=1.6, label=str(label))
@@ -197,7 +254,8 @@ def plot_convergence(
     else:
         ax.set_ylim(bottom=0.0)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="upper right")
+    if any(curves_of.values()):
+        ax.legend(fontsize=8, loc="upper right")
     return _save(fig, path, dpi)
 
 
@@ -303,11 +361,11 @@ def plot_pareto(
     fig = _figure(size, dpi, title, caption)
     ax = fig.add_subplot()
     names = sorted({g[0][2] for g in groups.values()})
-    if color_by is None:
+    if color_by is None or all(n.lower() in METHOD_COLORS for n in names):
         colors = {n: _color_for(n, i) for i, n in enumerate(names)}
     else:
         colors = {n: _CYCLE[i % len(_CYCLE)] for i, n in enumerate(names)}
-    means, labelled = [], set()
+    means, labelled, texts = [], set(), []
     for cfg in sorted(groups):
         pts = np.array([(a, b) for a, b, _, _ in groups[cfg]])
         name, mname = groups[cfg][0][2], groups[cfg][0][3]
@@ -332,7 +390,7 @@ def plot_pareto(
         )
         labelled.add(name)
         short = cfg.replace(name, "").replace(mname, "").replace("[", "").replace("]", "").strip(" :") or cfg
-        ax.annotate(short, (mx, my), xytext=(4, 4), textcoords="offset points", fontsize=6, color="#333333")
+        texts.append(short)
         means.append((mx, my))
     idx = _pareto_front(means) if front else []
     if len(idx) > 1:
@@ -342,6 +400,18 @@ def plot_pareto(
     ax.set_ylabel("K' / K0" if y == "ratio" else y)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
+    # drop the parameters all configurations of a method share (they are in the caption), keep what varies
+    by_method = {}
+    for cfg, text in zip(sorted(groups), texts, strict=True):
+        by_method.setdefault(groups[cfg][0][2], []).append(text)
+    common = {m: set.intersection(*(set(t.split(",")) for t in ts)) if len(ts) > 1 else set()
+              for m, ts in by_method.items()}  # fmt: skip
+    texts = [",".join(tok for tok in text.split(",") if tok not in common[groups[cfg][0][2]]) or text
+             for cfg, text in zip(sorted(groups), texts, strict=True)]  # fmt: skip
+    left_out = _place_labels(fig, ax, means, texts)
+    if left_out:
+        ax.text(0.99, 0.01, "unlabelled (crowded): " + ", ".join(left_out), transform=ax.transAxes,
+                fontsize=5.5, ha="right", va="bottom", color="#555555", wrap=True)  # fmt: skip
     return _save(fig, path, dpi)
 
 

@@ -189,52 +189,66 @@ def _check_window(window_size):
 # the scene
 
 
+#: Tube radius factor of initial curves: drawn thicker and lower, so where a smoothed curve runs on top of
+#: its initial curve a red rim stays visible on both sides of the green tube.
+INITIAL_WIDTH = 1.9
+
+
 def _prepare(mesh, curves, colors, lift, radius, thickness=1.0):
     V, F, N, h = _mesh_parts(mesh)
     named = _named_curves(curves, colors)
+    raw = [(label, *_curve_points(c, V, N), col) for label, c, col in named]
+    if radius is None:
+        P_all = np.vstack([r[1] for r in raw]) if raw else np.zeros((0, 3))
+        extent = float(np.linalg.norm(np.ptp(P_all if len(P_all) else V, axis=0)))
+        radius = thickness * max(0.15 * h, 0.004 * extent)
+    layered = len(named) > 1 and any("initial" in str(label).lower() for label, _, _ in named)
     scene, all_pts, all_nrm = [], [], []
-    for i, (label, c, col) in enumerate(named):
-        P, nrm = _curve_points(c, V, N)
-        # later curves sit a little higher, so where two curves coincide the later one (e.g. the smoothed
-        # curve over the initial one) is the one seen
-        lifted = P + (lift + 0.05 * i) * h * nrm
-        scene.append((label, lifted, col))
+    for i, (label, P, nrm, col) in enumerate(raw):
+        # the initial curve is drawn thicker and lower, the others on top of it: where a smoothed curve runs
+        # over its initial curve, the red shows as a rim on both sides of the green
+        initial = "initial" in str(label).lower()
+        factor = INITIAL_WIDTH if initial and layered else 1.0
+        above = (INITIAL_WIDTH if initial else 2.0 * INITIAL_WIDTH) * radius if layered else radius
+        lifted = P + (lift * h + above + 0.02 * i * h) * nrm
+        scene.append((label, lifted, col, factor))
         all_pts.append(lifted)
         all_nrm.append(nrm)
     pts = np.vstack(all_pts) if all_pts else np.zeros((0, 3))
     nrms = np.vstack(all_nrm) if all_nrm else np.zeros((0, 3))
-    if radius is None:
-        extent = (
-            float(np.linalg.norm(np.ptp(pts, axis=0)))
-            if len(pts)
-            else float(np.linalg.norm(np.ptp(V, axis=0)))
-        )
-        radius = thickness * max(0.15 * h, 0.004 * extent)
     return V, F, scene, pts, nrms, float(radius)
 
 
-def _plot(pv, V, F, scene, radius, camera, window_size, caption, show_edges, anti_aliasing):
+def _plot(
+    pv, V, F, scene, radius, camera, window_size, caption, show_edges, anti_aliasing, *, transparent=False,
+    parts=None, mesh_color=MESH_COLOR,
+):  # fmt: skip
+    """A pyvista plotter with the surface (or ``parts``: ``[(V, F, colour)]``), the curve tubes and a camera."""
     theme = pv.themes.DocumentTheme()
     theme.background = BACKGROUND
     theme.font.color = "#333333"
     p = pv.Plotter(off_screen=True, window_size=list(window_size), lighting="none", theme=theme)
     p.add_light(pv.Light(light_type="headlight", intensity=1.0))
-    faces = np.hstack([np.full((len(F), 1), 3, dtype=np.int64), F]).ravel()
-    surf = pv.PolyData(V, faces)
-    p.add_mesh(
-        surf,
-        color=MESH_COLOR,
-        smooth_shading=True,
-        ambient=0.3,
-        diffuse=0.7,
-        specular=0.05,
-        show_edges=show_edges,
-        edge_color="#9a9a9a",
-        line_width=0.5,
-    )
-    for _, pts, col in scene:
+    meshes = [(V, F, mesh_color)] if parts is None else list(parts)
+    for Vp, Fp, colp in meshes:
+        faces = np.hstack([np.full((len(Fp), 1), 3, dtype=np.int64), Fp]).ravel()
+        surf = pv.PolyData(np.asarray(Vp, float), faces)
+        p.add_mesh(
+            surf,
+            color=colp,
+            smooth_shading=not show_edges,
+            ambient=0.3,
+            diffuse=0.7,
+            specular=0.05,
+            show_edges=bool(show_edges),
+            edge_color="#6f6f6f",
+            line_width=0.6,
+        )
+    for item in scene:
+        _, pts, col = item[:3]
+        factor = item[3] if len(item) > 3 else 1.0
         line = pv.lines_from_points(pts)
-        tube = line.tube(radius=radius, n_sides=16, capping=True)
+        tube = line.tube(radius=radius * factor, n_sides=16, capping=True)
         p.add_mesh(tube, color=col, smooth_shading=True, ambient=0.4, diffuse=0.6, specular=0.0)
     if isinstance(camera, str):
         p.camera_position = camera
@@ -250,6 +264,15 @@ def _plot(pv, V, F, scene, radius, camera, window_size, caption, show_edges, ant
     return p
 
 
+def _shot(p, out, transparent=False):
+    """Write the plotter's image to ``out`` (PNG), with a transparent background when asked."""
+    try:
+        p.screenshot(str(out), transparent_background=bool(transparent))
+    finally:
+        p.close()
+    return out
+
+
 def render_curves(
     mesh,
     curves,
@@ -263,6 +286,7 @@ def render_curves(
     caption="",
     show_edges=False,
     anti_aliasing=None,
+    transparent=False,
 ):
     """Render curves on a mesh off-screen and write a PNG.
 
@@ -295,6 +319,8 @@ def render_curves(
         Draw the mesh edges.
     anti_aliasing : {None, "fxaa", "ssaa", "msaa"}, optional
         Off by default (exact colours, deterministic pixels).
+    transparent : bool, optional
+        Transparent background.
 
     Returns
     -------
@@ -321,11 +347,7 @@ def render_curves(
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     p = _plot(pv, V, F, scene, radius, cam, window_size, caption, show_edges, anti_aliasing)
-    try:
-        p.screenshot(str(path))
-    finally:
-        p.close()
-    return path
+    return _shot(p, path, transparent)
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -372,6 +394,36 @@ def _image_cell(ax, path):
         )
 
 
+def _param_of(item, name):
+    params = getattr(item, "params", None)
+    if isinstance(params, dict) and params.get(name) is not None:
+        return params[name]
+    return None
+
+
+def cell_label(t, n, item, tau=None):
+    """The label of a gallery cell: ``t, n, τ`` on one line, ``K/K0`` (and the iterations run) on the next."""
+    tau = tau if tau is not None else _param_of(item, "tau")
+    head = f"t = {t:g}, n = {n}" + (f", τ = {100 * float(tau):g} %" if tau is not None else "")
+    r = getattr(item, "ratio", None)
+    tail = ""
+    if isinstance(r, float) and math.isfinite(r):
+        tail = f"K/K0 = {r:.3f}"
+        it = getattr(item, "iterations", None)
+        if it is not None:
+            tail += f" ({it} it., {getattr(item, 'reason', '')})".replace(", )", ")")
+    return head + ("\n" + tail if tail else "")
+
+
+def _legend(fig, entries, y, fontsize=7):
+    """A colour key ``[(label, colour)]`` as a row of line handles at height ``y`` (figure fraction)."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([0], [0], color=c, lw=3) for _, c in entries]
+    fig.legend(handles, [lab for lab, _ in entries], loc="center", bbox_to_anchor=(0.5, y),
+               ncol=len(entries), fontsize=fontsize, frameon=False)  # fmt: skip
+
+
 def gallery(
     mesh,
     results_grid,
@@ -383,8 +435,13 @@ def gallery(
     lift=0.2,
     radius=None,
     title="Gallery over t × n",
+    tau=None,
+    dpi=None,
+    transparent=False,
+    formats=("png",),
+    rings=2,
 ):
-    """Render a grid of results over t (rows) × n (columns): one PNG per cell, a grid image and an HTML page.
+    """Render a grid of results over n (rows) × t (columns): one PNG per cell, a grid image and an HTML page.
 
     Parameters
     ----------
@@ -401,11 +458,22 @@ def gallery(
     cell_size : (int, int), optional
         Pixels per cell rendering.
     camera : optional
-        As in :func:`render_curves`; default: one camera fitted to all curves of all cells, so the cells are
-        comparable.
+        As in :func:`render_curves`, or a name of :data:`meshlines.reports.figures.NAMED_VIEWS` / ``"auto"``;
+        default (``None`` or ``"auto"``): one camera for all cells, fitted to all curves and the allowable
+        region (``rings``) from the direction that sees most of them, so the cells are comparable.
     lift, radius : optional
         As in :func:`render_curves`.
     title : str, optional
+    tau : float, optional
+        τ printed in the cell labels (default: each result's ``params["tau"]``).
+    dpi : int, optional
+        Resolution of the grid image (default: near the cells' own).
+    transparent : bool, optional
+        Transparent backgrounds.
+    formats : sequence of {"png", "svg", "pdf"}, optional
+        Also write the grid as SVG/PDF beside the PNG.
+    rings : int, optional
+        Allowable-region rings kept in the camera's frame.
 
     Returns
     -------
@@ -414,8 +482,10 @@ def gallery(
 
     Notes
     -----
-    Rows are ordered by decreasing t (0.5, 0.1, 0 as in the paper's figures), columns by increasing n. The
-    grid image is composed with matplotlib (``plot`` extra), at most 8 inches wide.
+    Rows are ordered by increasing n, columns by decreasing t (0.5 ... 0 as in the paper's figures), so
+    along a row the curves grow smoother. Each cell is labelled with t, n, τ and K/K0; a colour key (initial
+    red, smoothed green) sits under the title. The grid image is composed with matplotlib (``plot`` extra),
+    at most 8 inches wide.
     """
     if not isinstance(results_grid, dict) or not results_grid:
         raise ValueError("results_grid: expected a non-empty dict {(t, n): result}")
@@ -443,76 +513,84 @@ def gallery(
     }
     if not prepared:
         raise ValueError("results_grid: every cell is None; nothing to render")
-    cam = _normalise_camera(camera)
+    from .figures import _CAMERA_WORDS
+
+    cam = None if camera is None or camera in _CAMERA_WORDS else _normalise_camera(camera)
     if cam is None:
-        pts = [p[3] for p in prepared.values() if len(p[3])]
-        nrm = [p[4] for p in prepared.values() if len(p[4])]
-        V0 = next(iter(prepared.values()))[0]
-        cam = _fit_camera(
-            np.vstack(pts) if pts else np.zeros((0, 3)), np.vstack(nrm) if nrm else np.zeros((0, 3)), V0
-        )
+        from meshlines import Mesh
+
+        from .figures import fit_view, region_points
+
+        m = mesh if isinstance(mesh, Mesh) else Mesh(*mesh, allow_degenerate=True, allow_nonmanifold=True)
+        pts = np.vstack([p[3] for p in prepared.values() if len(p[3])])
+        nrm = np.vstack([p[4] for p in prepared.values() if len(p[4])])
+        curves = [c for v in items.values() if v is not None for c in _cell_curves(v).values()]
+        cam = fit_view(m, pts, nrm, region=region_points(m, curves, rings), camera=camera or "auto",
+                       size=cell_size)  # fmt: skip
     rad = radius if radius is not None else max(p[5] for p in prepared.values())
 
     cells = {}
     for k, (V, F, scene, _, _, _) in prepared.items():
         out = cell_dir / f"t{_slug(k[0])}_n{_slug(k[1])}.png"
         p = _plot(pv, V, F, scene, rad, cam, cell_size, "", False, None)
-        try:
-            p.screenshot(str(out))
-        finally:
-            p.close()
-        cells[k] = out
+        cells[k] = _shot(p, out, transparent)
 
-    # grid image
+    # grid image: rows n, columns t
 
     aspect = cell_size[1] / cell_size[0]
-    width = min(8.0, 3.2 * len(ns) + 0.6)
-    cell_w = (width - 0.6) / len(ns)
+    width = min(8.0, 2.3 * len(ts) + 0.6)
+    cell_w = (width - 0.6) / len(ts)
     # the caption is wrapped to the figure width and gets the height of its lines
     import textwrap
 
     cap_text = textwrap.fill(str(caption), width=max(40, int(width * 16))) if caption else ""
     cap_h = 0.12 * (cap_text.count("\n") + 1) + 0.15 if caption else 0.0
-    height = cell_w * aspect * len(ts) + 0.9 + cap_h
+    label_h = 0.36
+    height = (cell_w * aspect + label_h) * len(ns) + 1.0 + cap_h
     # show the cells near their rendered resolution
-    dpi = int(min(200, max(72, cell_size[0] / cell_w)))
+    dpi = dpi or int(min(200, max(72, cell_size[0] / cell_w)))
     fig = Figure(figsize=(width, height), dpi=dpi)
     FigureCanvasAgg(fig)
-    fig.suptitle(title, fontsize=10)
-    top = 1.0 - 0.55 / height
+    fig.suptitle(title, fontsize=10, y=1.0 - 0.08 / height, va="top")
+    _legend(fig, [("initial curve", CURVE_COLORS["initial"]), ("smoothed curve", CURVE_COLORS["smoothed"])],
+            1.0 - 0.48 / height)  # fmt: skip
+    top = 1.0 - 0.95 / height
     bottom = (cap_h if caption else 0.05) / height
     gs = fig.add_gridspec(
-        len(ts), len(ns), left=0.6 / width, right=0.99, top=top, bottom=bottom, wspace=0.03, hspace=0.03
-    )
-    for i, t in enumerate(ts):
-        for j, n in enumerate(ns):
+        len(ns), len(ts), left=0.6 / width, right=0.99, top=top, bottom=bottom, wspace=0.03,
+        hspace=label_h / (cell_w * aspect),
+    )  # fmt: skip
+    for i, n in enumerate(ns):
+        for j, t in enumerate(ts):
             ax = fig.add_subplot(gs[i, j])
             ax.set_xticks([])
             ax.set_yticks([])
             _image_cell(ax, cells.get((t, n)))
-            if i == 0:
-                ax.set_title(f"n = {n}", fontsize=9)
+            if (t, n) in items:
+                ax.set_title(cell_label(t, n, items[(t, n)], tau), fontsize=6.5, pad=2)
             if j == 0:
-                ax.set_ylabel(f"t = {t:g}", fontsize=9)
+                ax.set_ylabel(f"n = {n}", fontsize=9)
     if caption:
         fig.text(0.01, 0.05 / height, cap_text, fontsize=7, color="#444444", ha="left", va="bottom")
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, facecolor="white")
+    fig.savefig(path, dpi=dpi, facecolor="none" if transparent else "white", transparent=transparent)
+    for fmt in formats:
+        if fmt in ("svg", "pdf"):
+            fig.savefig(path.with_suffix("." + fmt), dpi=dpi, format=fmt, transparent=transparent)
 
     # HTML page
     e = html.escape
     rel = os.path.relpath(path, path.parent)
     rows_html = []
-    for t in ts:
-        tds = [f"<th>t = {t:g}</th>"]
-        for n in ns:
+    for n in ns:
+        tds = [f"<th>n = {n}</th>"]
+        for t in ts:
             if (t, n) in cells:
                 src = Path(os.path.relpath(cells[(t, n)], path.parent)).as_posix()
-                note = _ratio_text(items[(t, n)])
+                note = cell_label(t, n, items[(t, n)], tau).replace("\n", " · ")
                 tds.append(
                     f'<td><figure><img src="{e(src)}" alt="t = {t:g}, n = {n}" width="{cell_size[0]}">'
-                    f"<figcaption>t = {t:g}, n = {n}{(' · ' + e(note)) if note else ''}</figcaption>"
-                    "</figure></td>"
+                    f"<figcaption>{e(note)}</figcaption></figure></td>"
                 )
             else:
                 tds.append("<td>no result</td>")
@@ -523,10 +601,11 @@ def gallery(
         "td,th{padding:4px;vertical-align:top}figure{margin:0}figcaption{font-size:12px;color:#444}"
         ".provenance{color:#555}</style></head><body>\n"
         f'<h1>{e(title)}</h1>\n<p class="provenance">{e(caption)}</p>\n'
-        f"<p>Initial curves red, smoothed green. Rows: t; columns: n (iterations).</p>\n"
+        f'<p>Initial curves <span style="color:{CURVE_COLORS["initial"]}">red</span>, smoothed '
+        f'<span style="color:{CURVE_COLORS["smoothed"]}">green</span>. Rows: n (iterations); columns: t.</p>\n'
         f'<p><img src="{e(Path(rel).as_posix())}" alt="gallery grid" style="max-width:100%"></p>\n'
         "<table><thead><tr><th></th>"
-        + "".join(f"<th>n = {n}</th>" for n in ns)
+        + "".join(f"<th>t = {t:g}</th>" for t in ts)
         + "</tr></thead><tbody>\n"
         + "\n".join(rows_html)
         + "\n</tbody></table>\n</body></html>\n"

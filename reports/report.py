@@ -237,7 +237,12 @@ def _img_src(path, base, embed):
 
 
 _PAGE_CSS = (
-    "body{font:15px/1.45 system-ui,sans-serif;margin:2em auto;max-width:78em;padding:0 1em;color:#222}"
+    "body{font:15px/1.45 system-ui,sans-serif;margin:1.5em auto;max-width:min(96vw,110em);padding:0 1em;"
+    "color:#222}"
+    ".findings{background:#f6f8fa;border:1px solid #ddd;padding:.2em 1em;margin:1em 0}"
+    ".findings h2{margin-top:.5em;border:0}.paper-map{background:#fffbe6;border-left:3px solid #e0c050;"
+    "padding:.3em .8em;font-size:.95em}"
+    ".meshlines-table{font-size:.86em}.meshlines-table th{white-space:normal}"
     "h1{font-size:1.6em}h2{font-size:1.25em;margin-top:1.8em;border-bottom:1px solid #ddd}"
     "figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}"
     "figcaption{font-size:.9em;color:#444}.provenance{color:#555;font-size:.92em}"
@@ -260,6 +265,8 @@ def write_report(
     confidence=0.95,
     embed_images=True,
     replay_limit=12,
+    figure_options=None,
+    progress=None,
 ):
     """Write a report folder for a study's results.
 
@@ -307,6 +314,12 @@ def write_report(
     replay_limit : int, optional
         At most this many configurations are rerun by ``"replay"`` (at least 24 for the paper kinds, whose
         renders pick their trials: at most one per panel).
+    figure_options : FigureOptions or dict, optional
+        Camera, panel size, DPI, formats (PNG/SVG/PDF), transparent background of the paper figures
+        (:class:`~meshlines.reports.figures.FigureOptions`); a dict is merged over the study's own
+        ``[report.figures]`` table, which is the default.
+    progress : callable, optional
+        ``progress(message)`` is called as each table and figure is written (the CLI prints to stderr).
 
     Returns
     -------
@@ -320,7 +333,8 @@ def write_report(
             index.html          self-contained page: provenance, tables, figures (data URIs)
             report.md           the same content in Markdown, figures by relative path
             meta.json           the run metadata the report was made from
-            tables/<name>.csv   raw columns at full precision, '# title/caption' comment lines first
+            tables/<name>.csv   raw columns at full precision, plain CSV (pandas.read_csv reads it)
+            tables/<name>.csv-metadata.json   its title, caption, notes and column labels
             tables/<name>.tex   LaTeX table float
             tables/<name>.md    Markdown table
             figures/<name>.png  table1.png, pareto.png, convergence.png, render.png, gallery.png; the
@@ -366,8 +380,17 @@ def write_report(
             kind = "table1"
 
     tables, figures, fig_captions, table_objs = {}, {}, {}, []
+    findings, paper_maps = [], {}
+    say = progress if callable(progress) else (lambda _msg: None)
+    from .figures import FigureOptions, study_figure_options
+
+    if isinstance(figure_options, FigureOptions):
+        fig_opts = figure_options
+    else:
+        fig_opts = study_figure_options(meta, **(figure_options or {}))
 
     def add_table(name, tab, what):
+        say(f"table   {name}")
         tab.caption = f"{prov} · {what} | {tab.caption}" if tab.caption else f"{prov} · {what}"
         paths = {
             "csv": out / "tables" / f"{name}.csv",
@@ -380,16 +403,20 @@ def write_report(
         tables[name] = paths
         table_objs.append((name, tab))
 
-    def add_figure(name, fn, *args, what, **kwargs):
+    def add_figure(name, fn, *args, what, params=None, paper=None, **kwargs):
+        # the image carries the provenance and what it shows; the parameter list goes to the page only
         caption = f"{prov} · {what}"
         path = out / "figures" / f"{name}.png"
+        say(f"figure  {name}")
         try:
             fn(*args, path, caption=caption, **kwargs)
         except ImportError as e:
             notes.append(f"figure {name} skipped: {e}")
             return
         figures[name] = path
-        fig_captions[name] = caption
+        fig_captions[name] = caption + (f" | parameters: {params}" if params else "")
+        if paper:
+            paper_maps[name] = paper
 
     ok_rows = [r for r in rows if is_ok(r)]
     if kind == "table1":
@@ -399,7 +426,9 @@ def write_report(
         if not any(r["n"] for r in t1):
             notes.append("no result row matches a Table 1 setting (n, t, δ, γp, γg): the comparison is empty")
         add_table("table1", t1, what)
-        add_figure("table1", plot_table1, t1, what=what)
+        add_figure("table1", plot_table1, t1, what=f"{len(t1_rows)} trials of {method}",
+                   params=_param_summary(t1_rows) or params)  # fmt: skip
+        findings.extend(_table1_findings(t1))
     summary = _summary_table(rows, meta, confidence)
     if summary is not None:
         add_table("summary", summary, f"{n_ok} ok trials of {len(rows)} | {params}")
@@ -410,7 +439,7 @@ def write_report(
         ctx = ReportContext(
             add_table=add_table, add_figure=add_figure, param_summary=_param_summary, notes=notes, meta=meta,
             confidence=confidence, renders=mesh_for_render == "replay",
-            replay_limit=max(int(replay_limit), 24),
+            replay_limit=max(int(replay_limit), 24), figures=fig_opts, findings=findings, say=say,
         )  # fmt: skip
         build_sections(kind, rows, ctx)
     if not paper and any(math.isfinite(to_float(get_field(r, "hausdorff", None))) for r in ok_rows):
@@ -433,7 +462,8 @@ def write_report(
                 confidence=confidence,
                 **pareto_kw,
                 what=f"{n_ok} ok trials; points are configuration means with {100 * confidence:g} % "
-                f"intervals | {params}",
+                "intervals",
+                params=params,
             )
         except ValueError as e:
             notes.append(f"figure pareto skipped: {e}")
@@ -508,10 +538,13 @@ def write_report(
             plot_convergence,
             hist,
             targets=targets or None,
-            what=("histories replayed from the store" if histories is None else "histories given")
-            + f" | {params}",
+            what=("histories replayed from the store" if histories is None else "histories given"),
+            params=params,
         )
 
+    if not findings:
+        findings.append(_generic_findings(rows, n_ok))
+    say("pages   index.html, report.md")
     with open(out / "meta.json", "w", encoding="utf-8") as fh:
         json.dump(_json_safe(meta), fh, indent=2, sort_keys=True)
 
@@ -534,6 +567,8 @@ def write_report(
         embed_images,
         TABLE_CSS,
         to_html,
+        findings,
+        paper_maps,
     )
     _write_markdown(
         md_path,
@@ -548,6 +583,8 @@ def write_report(
         fig_captions,
         notes,
         to_markdown,
+        findings,
+        paper_maps,
     )
     return ReportResult(out, html_path, md_path, tables, figures, notes)
 
@@ -652,8 +689,11 @@ def _write_html(
     embed,
     table_css,
     to_html,
+    findings=(),
+    paper_maps=None,
 ):
     e = html.escape
+    paper_maps = paper_maps or {}
     base = path.parent
     parts = [
         "<!DOCTYPE html>",
@@ -662,6 +702,9 @@ def _write_html(
         f"<style>{_PAGE_CSS}{table_css}</style></head><body>",
         f"<h1>{e(title)}</h1>",
         f'<p class="provenance">{e(prov)} · {n_ok} ok trials of {len(rows)} · report kind {e(kind)}</p>',
+        '<section class="findings"><h2>Findings</h2><ul>'
+        + "".join(f"<li>{e(f)}</li>" for f in findings)
+        + "</ul></section>",
         '<h2>Run</h2><table class="meshlines-table">',
         "<thead><tr><th>item</th><th>value</th></tr></thead><tbody>",
     ]
@@ -681,6 +724,8 @@ def _write_html(
         parts.append('<div class="scroll">' + to_html(tab, table_id=f"table-{name}") + "</div>")
     for name, p in figures.items():
         parts.append(f"<h2>Figure: {e(name)}</h2>")
+        if name in paper_maps:
+            parts.append(f'<p class="paper-map">{e(paper_maps[name])}</p>')
         parts.append(
             f'<figure><img src="{_img_src(p, base, embed)}" alt="{e(name)}">'
             f"<figcaption>{e(captions.get(name, prov))}</figcaption></figure>"
@@ -705,13 +750,16 @@ def _md_text(s):
 
 
 def _write_markdown(
-    path, title, prov, rows, n_ok, kind, table_objs, tables, figures, captions, notes, to_markdown
-):
+    path, title, prov, rows, n_ok, kind, table_objs, tables, figures, captions, notes, to_markdown,
+    findings=(), paper_maps=None,
+):  # fmt: skip
     base = path.parent
+    paper_maps = paper_maps or {}
     from .writers import _md_no_html
 
     summary = _md_text(f"{prov} · {n_ok} ok trials of {len(rows)} · report kind {kind}")
-    lines = [f"# {_md_no_html(title)}", "", summary, ""]
+    lines = [f"# {_md_no_html(title)}", "", summary, "", "## Findings", ""]
+    lines += [f"- {_md_text(f)}" for f in findings] + [""]
     for name, tab in table_objs:
         lines += [f"## {_md_no_html(tab.title or name)}", ""]
         links = " · ".join(
@@ -723,6 +771,7 @@ def _write_markdown(
         lines += [
             f"## Figure: {name}",
             "",
+            *([_md_text(paper_maps[name]), ""] if name in paper_maps else []),
             f"![{name}]({rel})",
             "",
             f"*{_md_text(captions.get(name, prov))}*",
@@ -731,3 +780,33 @@ def _write_markdown(
     if notes:
         lines += ["## Notes", ""] + [f"- {_md_text(n)}" for n in notes] + [""]
     path.write_text("\n".join(lines), encoding="utf-8")
+
+
+def _table1_findings(t1):
+    """One sentence on how many published Table 1 values lie outside our intervals."""
+    recs = list(getattr(t1, "rows", t1))
+    outside = total = 0
+    for r in recs:
+        for k, v in r.items():
+            if k.endswith("_outside") and v is not None:
+                total += 1
+                outside += bool(v)
+    with_trials = sum(1 for r in recs if r.get("n"))
+    if total:
+        return [
+            f"{total - outside} of {total} published Table 1 values lie inside our intervals (widened by "
+            f"the paper's rounding) and {outside} outside, over the "
+            f"{with_trials} of {len(recs)} rows that have trials (the Table 1 comparison lists which)."
+        ]
+    return [f"{with_trials} of {len(recs)} Table 1 rows have trials; no interval to compare with."]
+
+
+def _generic_findings(rows, n_ok):
+    """The fallback finding: how many trials ran, and the range of K'/K0 over them."""
+    ratios = [to_float(r.get("ratio")) for r in rows if is_ok(r)]
+    ratios = [v for v in ratios if math.isfinite(v)]
+    text = f"{n_ok} of {len(rows)} trials ran."
+    if ratios:
+        med = sorted(ratios)[len(ratios) // 2]
+        text += f" K'/K0 ranges over [{min(ratios):.3f}, {max(ratios):.3f}] (median {med:.3f})."
+    return text

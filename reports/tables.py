@@ -94,6 +94,42 @@ def _mean_ci(x, confidence):
     return mean, sd, n, mean - half, mean + half
 
 
+#: Metrics that live in [0, 1] (line-set precision, recall, F1 and their kin): their intervals are percentile
+#: bootstrap intervals, which stay inside the range, instead of t-intervals.
+BOUNDED_METRICS = ("f1", "precision", "recall", "coverage", "fraction")
+
+
+def _is_bounded(name):
+    low = str(name).lower()
+    return any(low == b or low.endswith("_" + b) or low.startswith(b + "_") or low.endswith("." + b)
+               for b in BOUNDED_METRICS)  # fmt: skip
+
+
+def _bootstrap_ci(x, confidence, *, lo=0.0, hi=1.0, resamples=4000, seed=0):
+    """(mean, sd, n, low, high): the percentile bootstrap interval of the mean of ``x`` (seeded, so equal
+    inputs give equal intervals), inside ``[lo, hi]``.
+
+    Examples
+    --------
+    >>> m, sd, n, a, b = _bootstrap_ci([0.0, 1.0], 0.95)
+    >>> (m, n, a, b)
+    (0.5, 2, 0.0, 1.0)
+    """
+    x = np.asarray([v for v in x if math.isfinite(v)], dtype=float)
+    n = int(x.size)
+    if n == 0:
+        return math.nan, math.nan, 0, math.nan, math.nan
+    mean = float(x.mean())
+    if n == 1:
+        return mean, math.nan, 1, math.nan, math.nan
+    sd = float(x.std(ddof=1))
+    rng = np.random.default_rng(seed)
+    means = x[rng.integers(0, n, size=(resamples, n))].mean(axis=1)
+    a = (1.0 - confidence) / 2.0
+    low, high = np.quantile(means, [a, 1.0 - a])
+    return mean, sd, n, float(max(lo, low)), float(min(hi, high))
+
+
 def _ratio_paired(num, den, confidence, scale=1.0):
     """scale·mean(num)/mean(den) over pairs, with a delta-method t-interval.
 
@@ -151,6 +187,18 @@ def _fmt_conf(confidence):
 
 # ------------------------------------------------------------------------------------------------------------
 # aggregate
+
+
+def integer_digits(recs, metric, default):
+    """Digits to print ``metric``'s means with: 0 when every mean of ``recs`` is a whole number (counts such
+    as points, iterations, self-intersections), 1 when they are means of whole numbers, else ``default``."""
+    vals = [to_float(r.get(f"{metric}_mean")) for r in recs]
+    vals = [v for v in vals if math.isfinite(v)]
+    if not vals:
+        return default
+    if all(float(v).is_integer() for v in vals):
+        return 0
+    return default
 
 
 def aggregate(rows, by, metrics, *, confidence=0.95, fields=None, status="ok"):
@@ -218,7 +266,11 @@ def aggregate(rows, by, metrics, *, confidence=0.95, fields=None, status="ok"):
         rec = dict(zip(by, firsts[key], strict=True))
         for m in metrics:
             x = [to_float(get_field(r, fields.get(m, m), None)) for r in grp]
-            mean, sd, n, lo, hi = _mean_ci(x, confidence)
+            fx = [v for v in x if math.isfinite(v)]
+            if _is_bounded(m) and fx and 0.0 <= min(fx) and max(fx) <= 1.0:
+                mean, sd, n, lo, hi = _bootstrap_ci(x, confidence)
+            else:
+                mean, sd, n, lo, hi = _mean_ci(x, confidence)
             rec.update({f"{m}_mean": mean, f"{m}_sd": sd, f"{m}_n": n, f"{m}_ci_low": lo, f"{m}_ci_high": hi})
         out.append(rec)
     columns = by + [f"{m}_{s}" for m in metrics for s in ("mean", "sd", "n", "ci_low", "ci_high")]
@@ -229,15 +281,21 @@ def aggregate(rows, by, metrics, *, confidence=0.95, fields=None, status="ok"):
                 "label": f"{m} (mean ± {_fmt_conf(confidence)} CI)",
                 "mean": f"{m}_mean",
                 "ci": (f"{m}_ci_low", f"{m}_ci_high"),
-                "digits": 4,
+                "digits": integer_digits(out, m, 4),
             }
         )
         display.append({"label": f"n({m})", "key": f"{m}_n"})
+    bounded = [m for m in metrics if _is_bounded(m)]
     return Table(
         out,
         columns=columns,
         title="Summary by " + ", ".join(by) if by else "Summary",
-        caption=f"Mean ± half-width of the {_fmt_conf(confidence)} t-interval; sd with ddof = 1.",
+        caption=f"Mean ± half-width of the {_fmt_conf(confidence)} t-interval; sd with ddof = 1."
+        + (
+            f" {', '.join(bounded)}: percentile bootstrap interval (4000 resamples, seed 0) inside [0, 1]."
+            if bounded
+            else ""
+        ),  # fmt: skip
         display=display,
     )
 

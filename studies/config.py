@@ -83,7 +83,7 @@ __all__ = ["Study", "Trial", "StudyInfo", "load_study", "list_studies"]
 _NAME = re.compile(r"[A-Za-z0-9_.\-]+")
 _TOP_KEYS = {
     "name", "description", "seed", "repetitions", "metrics", "timeout", "imports", "datasets", "methods",
-    "groups",
+    "groups", "report",
 }  # fmt: skip
 _DATASET_KEYS = {"id", "generator", "params", "grid", "description"}
 _GROUP_KEYS = {"id", "datasets", "dataset_params", "methods", "repetitions", "description"}
@@ -370,6 +370,13 @@ class Study:
             )
         if not blocks:
             raise _err(where, "no trials: give top-level methods (with [[datasets]]) or [[groups]]")
+        if "report" in d:  # options of `meshlines report` (figures), checked by meshlines.reports.figures
+            from meshlines.reports.figures import check_report_table
+
+            try:
+                check_report_table(d["report"])
+            except ValueError as e:
+                raise _err(f"{where}: report", str(e)) from None
         definition = {k: d[k] for k in sorted(d)}
         definition.setdefault("repetitions", reps)
         definition["metrics"] = metrics
