@@ -32,7 +32,25 @@ def _add_arguments(p):
     p.add_argument("-t", "--t", type=float, default=0.1, help="desired curvature fraction t in [0, 1] (0.1)")
     p.add_argument("--tau", type=float, default=0.1, help="tolerance tau of the relocation test (0.1 = 10%%)")
     p.add_argument("-n", "--iterations", type=int, default=20, help="maximum number of iterations (20)")
-    p.add_argument("-k", "--rings", type=int, default=2, help="allowable region: k-ring radius (2)")
+    p.add_argument(
+        "-k",
+        "--rings",
+        type=_rings,
+        default=2,
+        help="allowable region: k-ring radius (2); 'none' for no region (t = 0 with --straighten sleeve "
+        "then reaches the geodesic)",
+    )
+    p.add_argument(
+        "--pin-picks",
+        action="store_true",
+        help="keep the picked control vertices fixed (default: only the end points of an open curve)",
+    )
+    p.add_argument(
+        "--hairpins",
+        choices=("prune", "keep"),
+        default="prune",
+        help="with --vertices: prune legs that retrace the previous one (default) or keep the raw path",
+    )
     p.add_argument("--damping", type=float, default=None, help="step factor for --step damped (0.07)")
     for name in _OPTIONS:
         p.add_argument(
@@ -47,23 +65,47 @@ def _add_arguments(p):
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
 
+def _rings(text):
+    if text.strip().lower() == "none":
+        return None
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1 or 'none', got {text!r}") from None
+
+
 def _run(args):
+    import warnings
+
     from meshlines import Mesh, SurfaceCurve
-    from meshlines.initial_curves import dijkstra_curve
+    from meshlines.initial_curves import HairpinWarning, dijkstra_curve
 
     from .lawonn2014 import smooth_curve
 
     path = _check_file(args.mesh)
     mesh = Mesh.from_file(path, weld=_weld(args))
     if args.vertices is not None:
-        curve = dijkstra_curve(
-            mesh, _parse_numbers(args.vertices, name="--vertices", kind=int), closed=args.closed
-        )
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", HairpinWarning)
+            curve = dijkstra_curve(
+                mesh,
+                _parse_numbers(args.vertices, name="--vertices", kind=int),
+                closed=args.closed,
+                hairpins=args.hairpins,
+            )
+        for w in caught:
+            echo("note: " + str(w.message).replace("pass hairpins='keep'", "pass --hairpins keep"), err=True)
     else:
         if args.closed:
             raise CLIError("--closed applies to --vertices only; a JSON curve records whether it is closed")
         curve = SurfaceCurve.from_json(mesh, _check_file(args.curve))
     params = dict(t=args.t, tau=args.tau, iterations=args.iterations, rings=args.rings)
+    if args.pin_picks:
+        if curve.picks is None:
+            raise CLIError(
+                "--pin-picks: the curve has no picks (use --vertices, or a curve JSON with 'picks')"
+            )
+        params["pinned"] = "picks"
     if args.damping is not None:
         params["damping"] = args.damping
     for name in _OPTIONS:
@@ -84,6 +126,8 @@ def _run(args):
         "seconds": res.seconds,
         "params": res.params,
     }
+    if args.t == 0:
+        summary["geodesic_gap"] = res.geodesic_gap.gap
     if args.out:
         res.curve.to_json(args.out, method="lawonn2014", **{k: v for k, v in summary.items() if k != "mesh"})
     if args.vtk:
@@ -102,6 +146,13 @@ def _run(args):
         f"length               {_fmt(curve.length)} -> {_fmt(res.curve.length)}",
         f"stopped              {res.reason} after {res.iterations} iterations ({_fmt(res.seconds)} s)",
     )
+    if args.t == 0:
+        g = res.geodesic_gap
+        echo(
+            f"geodesic gap         {_fmt(g.gap)} rad ("
+            + ("certified locally shortest" if g.certified else f"not a geodesic; worst at point {g.worst}")
+            + ")"
+        )
     for f in (args.out, args.vtk, args.history):
         if f:
             echo(f"wrote                {f}")

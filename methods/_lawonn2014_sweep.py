@@ -1819,7 +1819,8 @@ def run(M, prm, Pi, Pf, St, Sf, it0, it1, H):
     """Iterations it0..it1 of _Run.execute on the curve (Pi, Pf) with state St, Sf.
 
     Returns ``(Pi, Pf, status)``; the arrays are new ones when the curve outgrew them. History rows
-    ``H[it] = (K, n, moves, splits, merges, deletions, max displacement)``; St[S_REASON] holds the stop
+    ``H[it - it0 + 1] = (K, n, moves, splits, merges, deletions, max displacement)`` (H has it1 − it0 + 2 rows,
+    so a caller can run a long budget in chunks); St[S_REASON] holds the stop
     reason (R_MAX if none), St[S_ITERS] the completed iterations.
 
     The body of the reference's loop is written out here rather than in callees: numba links every callee
@@ -1929,13 +1930,13 @@ def run(M, prm, Pi, Pf, St, Sf, it0, it1, H):
         St[S_ITERS] = it
         Sf[F_KPREV] = K
         n = St[S_N]
-        H[it, 0] = K
-        H[it, 1] = n
-        H[it, 2] = St[S_MOVES]
-        H[it, 3] = St[S_SPLITS]
-        H[it, 4] = St[S_MERGES]
-        H[it, 5] = St[S_DELS]
-        H[it, 6] = _max_disp(M, Pi, Pf, n)
+        H[it - it0 + 1, 0] = K
+        H[it - it0 + 1, 1] = n
+        H[it - it0 + 1, 2] = St[S_MOVES]
+        H[it - it0 + 1, 3] = St[S_SPLITS]
+        H[it - it0 + 1, 4] = St[S_MERGES]
+        H[it - it0 + 1, 5] = St[S_DELS]
+        H[it - it0 + 1, 6] = _max_disp(M, Pi, Pf, n)
         if reason != R_NONE:
             St[S_REASON] = reason
             return Pi, Pf, STATUS_STOP

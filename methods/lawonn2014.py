@@ -153,6 +153,7 @@ _EPS_THETA = 1e-6  # side-angle admissibility margin below π
 _EPS_KAPPA = 1e-9  # |κ| treated as zero when the desired curvature is zero
 _BISECT = 40
 _SLEEVE_PASSES = 200  # strip passes per iteration with straighten="sleeve"
+_HISTORY_CHUNK = 1024  # iterations per call of the compiled engine (the history is allocated per chunk)
 
 DESIRED = ("per_point", "length_weighted", "uniform")
 TAU_MODES = ("curvature", "angle")
@@ -230,7 +231,9 @@ class SmoothingResult:
         The initial curve.
     reason : str
         Why the run stopped: ``"target_reached"``, ``"no_decrease"``, ``"allowable_region"`` (the last
-        iteration was rolled back) or ``"max_iterations"``.
+        iteration was rolled back), ``"curvature_increase"``, ``"geodesic"`` (t = 0 with
+        ``straighten="sleeve"``: the curve passed the geodesic certificate, :attr:`geodesic_gap`) or
+        ``"max_iterations"``.
     iterations : int
         Number of completed (not rolled back) iterations.
     K0, K : float
@@ -878,9 +881,18 @@ class _Run:
             self.iters = it
             self.K_prev = K
             self.history.append(self._hist(it, self.K_prev, self._max_disp()))
+            if reason is None and p["straighten"] == "sleeve" and p["t"] == 0.0 and self._certified():
+                reason = "geodesic"  # nothing left to straighten: further sweeps cannot change the curve
             if reason is not None:
                 self.reason = reason
                 break
+
+    def _certified(self):
+        """The geodesic certificate of the current curve (:func:`meshlines.metrics.geodesic_gap`)."""
+        from meshlines.metrics import geodesic_gap
+
+        curve = SurfaceCurve(self.mesh, [cp.sp for cp in self.pts], closed=self.closed, validate=False)
+        return geodesic_gap(curve, fixed=[cp.fixed for cp in self.pts]).certified
 
     def _restore(self, saved):
         """Put back the curve and bookkeeping saved at the start of an iteration."""
@@ -928,11 +940,13 @@ class _Run:
         """``straighten="sleeve"``: repeat :meth:`straighten_pass` until the curve gets no shorter (at most
         ``_SLEEVE_PASSES`` times). Each pass can only move the curve across the fans next to it, so a curve
         far from the geodesic needs many passes; they cost much less than sweeps."""
+        before = self.length()
         for _ in range(_SLEEVE_PASSES):
-            before = self.length()
             self.straighten_pass()
-            if self.length() >= before * (1 - 1e-12):
+            after = self.length()
+            if after >= before * (1 - 1e-12):
                 break
+            before = after
 
     def straighten_pass(self):
         """One pass: move runs of zero-target points onto their strip's shortest path.
@@ -957,9 +971,25 @@ class _Run:
                 return None
             if cp.sp.kind == EDGE:
                 return [cp.sp.verts]
-            if cp.sp.kind != VERTEX or self.boundary_vertex(cp.sp.verts[0]):
+            if cp.sp.kind != VERTEX:
                 return None
             v = cp.sp.verts[0]
+            if self.boundary_vertex(v):
+                # an open fan: only the side inside the fan is surface; the strip crosses it where the
+                # curve bends round v by less than π on that side (else v is a locally shortest anchor)
+                ring = m.one_ring(v)
+                ap = angular_coordinate(m, ring, self.pts[k - 1].sp)
+                an = angular_coordinate(m, ring, self.pts[(k + 1) % len(self.pts)].sp)
+                lo, hi = min(ap, an), max(ap, an)
+                if hi - lo >= math.pi - _EPS_THETA:
+                    return None
+                eps = 1e-12 * ring.theta
+                spokes = sorted(
+                    ((phw - lo) if ap < an else (hi - phw), w)
+                    for w, phw in zip(ring.spokes, ring.phi)
+                    if lo + eps < phw < hi - eps
+                )
+                return [(v, w) for _, w in spokes] or None
             _, sides = self.get_neighbor_sets_vertex(k)
             if not (sides[0][1] or sides[1][1]):
                 return None
@@ -1054,8 +1084,6 @@ class _Run:
         dropped_a = [k for k in res[0][1]] if res and res[0][0] == A.sp else []
         dropped_b = [k for k in res[-1][1]] if res and res[-1][0] == B.sp else []
         res = [r for r in res if r[0] != A.sp and r[0] != B.sp]
-        if any(sp.kind == VERTEX and self.boundary_vertex(sp.verts[0]) for sp, _ in res):
-            return False
         seq = [A.sp] + [sp for sp, _ in res] + [B.sp]
         if any(u == w or not (point_faces(m, u) & point_faces(m, w)) for u, w in zip(seq, seq[1:])):
             return False
@@ -1826,22 +1854,26 @@ class _CompiledRun:
         Sf[_sweep.F_KPREV] = self.K0
         Sf[_sweep.F_SGTOL] = p["safeguard_tol"]
         n_it = p["iterations"]
-        H = np.zeros((n_it + 1, 7))
         reported = self.solver._reported
         reported[0] = 0
-        if self.callback is None:
-            Pi, Pf, status = _sweep.run(M, prm, Pi, Pf, St, Sf, 1, n_it, H)
-        else:
-            for it in range(1, n_it + 1):
-                Pi, Pf, status = _sweep.run(M, prm, Pi, Pf, St, Sf, it, it, H)
-                if status == _sweep.STATUS_FALLBACK:
-                    break
-                if St[_sweep.S_ITERS] == it:
-                    n = int(St[_sweep.S_N])
-                    self.callback(it, SurfaceCurve(self.mesh, self._points(Pi, Pf, n), closed=self.closed))
-                    reported[0] = it
-                if status != _sweep.STATUS_OK:
-                    break
+        # the history grows with the iterations actually run: the engine fills one chunk at a time, so a
+        # huge iteration budget allocates nothing up front
+        rows = []
+        chunk = 1 if self.callback is not None else _HISTORY_CHUNK
+        for it0 in range(1, n_it + 1, chunk):
+            it1 = min(it0 + chunk - 1, n_it)
+            H = np.zeros((it1 - it0 + 2, 7))
+            Pi, Pf, status = _sweep.run(M, prm, Pi, Pf, St, Sf, it0, it1, H)
+            if status == _sweep.STATUS_FALLBACK:
+                break
+            done = int(St[_sweep.S_ITERS])
+            rows.extend(H[1 : done - it0 + 2])
+            if self.callback is not None and done == it0:
+                n = int(St[_sweep.S_N])
+                self.callback(it0, SurfaceCurve(self.mesh, self._points(Pi, Pf, n), closed=self.closed))
+                reported[0] = it0
+            if status != _sweep.STATUS_OK:
+                break
         if status == _sweep.STATUS_FALLBACK:
             return False
         self.Pi, self.Pf, self.n = Pi, Pf, int(St[_sweep.S_N])
@@ -1851,7 +1883,7 @@ class _CompiledRun:
         history = [dict(iteration=0, K=self.K0, n_points=self.n0, max_displacement=0.0)]
         history[0].update(moves=0, splits=0, merges=0, deletions=0)
         for it in range(1, self.iters + 1):
-            h = H[it]
+            h = rows[it - 1]
             history.append(
                 dict(iteration=it, K=float(h[0]), n_points=int(h[1]), max_displacement=float(h[6]))
             )
