@@ -71,7 +71,10 @@ def read_mesh(path, *, weld=None, weld_tol=None):
     """Read a triangle mesh file into vertex and face arrays.
 
     The format is chosen from the extension (case-insensitive): ``.off``, ``.obj``, ``.ply``, ``.stl``,
-    ``.vtk`` or ``.vtp``. Polygons with more than three corners are fan-triangulated.
+    ``.vtk`` or ``.vtp``. Polygons with more than three corners are fan-triangulated. Any other extension
+    that meshio reads (``.vtu``, ``.msh``, ``.xdmf``, ``.med`` ...), or trimesh for glTF (``.glb``,
+    ``.gltf``), is read through :func:`meshlines.interop.read_with_meshio` when that package is installed
+    (the ``interop`` extra); the strict readers above are always used for their own formats.
 
     Parameters
     ----------
@@ -165,7 +168,7 @@ def read_mesh(path, *, weld=None, weld_tol=None):
 def _read_mesh(name, weld, weld_tol):
     ext = os.path.splitext(name)[1].lower()
     if ext not in _READ_EXTENSIONS:
-        raise _err(name, f"unsupported file extension {ext!r}; supported: {', '.join(_READ_EXTENSIONS)}")
+        return _read_other(name, ext, weld, weld_tol)
     if ext in (".vtk", ".vtp"):
         vtk = _import_vtk()  # fail on a missing extra before touching the file
         V, F = _read_vtk(name, vtk, ext)
@@ -192,6 +195,24 @@ def _read_mesh(name, weld, weld_tol):
         vertex_lines=vlines,
         soup=ext == ".stl",
     )
+
+
+def _read_other(name, ext, weld, weld_tol):
+    """A format the strict readers do not handle: through meshio (or trimesh for glTF), when installed."""
+    from .interop import meshio_extensions, read_with_meshio
+
+    others = meshio_extensions()
+    known = ext in others or any(name.lower().endswith(e) for e in others if e.count(".") > 1)
+    if not known:
+        more = f"; with meshio: {', '.join(others)}" if others else "; install the 'interop' extra for more"
+        raise _err(name, f"unsupported file extension {ext!r}; supported: {', '.join(_READ_EXTENSIONS)}{more}")
+    if not os.path.exists(name):
+        raise FileNotFoundError(2, "No such file or directory", name)
+    try:
+        V, F = read_with_meshio(name)
+    except ValueError as e:
+        raise _err(name, str(e).removeprefix(f"{name}: ")) from e
+    return _finish(name, V, F, weld=False if weld is None else weld, weld_tol=weld_tol)
 
 
 def write_mesh(path, V, F):

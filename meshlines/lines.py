@@ -813,6 +813,12 @@ class LineSet:
             off += len(p.positions)
         return polys, P, S, conn
 
+    def to_pyvista(self):
+        """This line set as a pyvista ``PolyData`` of segments (see :func:`meshlines.interop.lines_to_pyvista`)."""
+        from .interop import lines_to_pyvista
+
+        return lines_to_pyvista(self)
+
     def to_vtk(self, path):
         """Write the polylines as legacy ASCII VTK POLYDATA (no VTK installation needed).
 

@@ -180,7 +180,15 @@ class Mesh:
     """
 
     def __init__(self, V, F, *, allow_degenerate=False, allow_nonmanifold=False, name=None):
-        V, F = check_mesh_arrays(V, F, name=name or "mesh")
+        try:
+            V, F = check_mesh_arrays(V, F, name=name or "mesh")
+        except (TypeError, ValueError) as e:
+            from .interop import input_hint
+
+            hint = input_hint(V, F)  # another library's objects or layouts: say what to call instead
+            if hint is None:
+                raise
+            raise (TypeError if isinstance(e, TypeError) else ValueError)(f"{e}; {hint}") from e
         self._V = _readonly(V)
         self._F = _readonly(F)
         self.name = name or "mesh"
@@ -204,6 +212,32 @@ class Mesh:
         V, F = read_mesh(path, weld=weld)
         kwargs.setdefault("name", Path(path).name)
         return cls(V, F, **kwargs)
+
+    @classmethod
+    def from_pyvista(cls, data, **kwargs):
+        """A mesh from a pyvista ``PolyData`` of triangles (see :func:`meshlines.interop.from_pyvista`)."""
+        from .interop import from_pyvista
+
+        return from_pyvista(data, **kwargs)
+
+    def to_pyvista(self):
+        """This mesh as a pyvista ``PolyData`` (see :func:`meshlines.interop.to_pyvista`)."""
+        from .interop import to_pyvista
+
+        return to_pyvista(self)
+
+    @classmethod
+    def from_trimesh(cls, obj, **kwargs):
+        """A mesh from a ``trimesh.Trimesh`` (see :func:`meshlines.interop.from_trimesh`)."""
+        from .interop import from_trimesh
+
+        return from_trimesh(obj, **kwargs)
+
+    def to_trimesh(self):
+        """This mesh as a ``trimesh.Trimesh`` with ``process=False`` (see :func:`meshlines.interop.to_trimesh`)."""
+        from .interop import to_trimesh
+
+        return to_trimesh(self)
 
     def transformed(self, R=None, t=None, scale=1.0):
         """Return a new mesh with vertices ``scale * V @ R.T + t`` (same connectivity)."""

@@ -301,6 +301,12 @@ class SurfaceCurve:
             raise CurveError("curve JSON: 'picks' must be a list of integer point indices")
         return cls(mesh, pts, closed=bool(doc.get("closed", False)), picks=picks)
 
+    def to_pyvista(self):
+        """This curve as a pyvista ``PolyData`` polyline (see :func:`meshlines.interop.curve_to_pyvista`)."""
+        from .interop import curve_to_pyvista
+
+        return curve_to_pyvista(self)
+
     def to_vtk(self, path):
         """Write the curve as a legacy ASCII VTK polyline (no VTK installation needed)."""
         P = self.positions

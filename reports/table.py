@@ -79,7 +79,8 @@ class Table:
         """Read a table written by :func:`~meshlines.reports.to_csv` (a path, or the CSV text itself).
 
         Cells are parsed back to int, float (``nan`` included), bool (``true``/``false``), ``None`` (empty)
-        or str. Leading ``#`` lines become the caption (the first one the title when there are several).
+        or str. The title, caption and notes come from the file's metadata sidecar
+        (``<file>-metadata.json``, see :func:`~meshlines.reports.to_csv`), or from leading ``#`` lines.
         """
         from ._rows import parse_csv_lines, read_csv_rows
 
@@ -87,6 +88,20 @@ class Table:
             rows, columns, comments = parse_csv_lines(source.splitlines(keepends=True))
         else:
             rows, columns, comments = read_csv_rows(source)
+            from .writers import csv_metadata_path
+
+            side = csv_metadata_path(source)
+            if side.is_file():
+                import json
+
+                doc = json.loads(side.read_text(encoding="utf-8"))
+                labels = {c["name"]: c["titles"] for c in doc.get("tableSchema", {}).get("columns", [])}
+                labels = {k: v for k, v in labels.items() if v != k}
+                return cls(
+                    rows, columns=columns, title=doc.get("dc:title") or "",
+                    caption=doc.get("dc:description") or "", notes=list(doc.get("notes") or []),
+                    **({"labels": labels} if labels else {}),
+                )  # fmt: skip
         meta = {"title": "", "caption": ""}
         notes = []
         for line in comments:

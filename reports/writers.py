@@ -4,8 +4,9 @@ The four writers share one cell formatter so that every format prints the same n
 file for that reason. Each takes a :class:`~meshlines.reports.Table`, returns the text and, given ``path``,
 also writes it (UTF-8). Every format prints the table's title and caption (its provenance).
 
-* CSV writes the raw columns at full precision (``repr`` of floats, ``true``/``false``, empty for None) after
-  ``#`` comment lines with the title and caption; :meth:`Table.from_csv` reads it back.
+* CSV writes the raw columns at full precision (``repr`` of floats, ``true``/``false``, empty for None) as
+  plain CSV that ``pandas.read_csv`` reads as it is, with the title, caption and notes in a JSON sidecar
+  (``<file>.csv-metadata.json``); :meth:`Table.from_csv` reads both back.
 * Markdown, LaTeX and HTML print the table's ``display`` layout when it has one: an estimate with an interval
   as ``mean ± half-width``, and a reference (paper) value in its own cell marked ``*`` when flagged.
 """
@@ -20,7 +21,7 @@ import numbers
 import re
 from pathlib import Path
 
-__all__ = ["to_markdown", "to_csv", "to_latex", "to_html"]
+__all__ = ["to_markdown", "to_csv", "to_latex", "to_html", "csv_metadata_path"]
 
 _MISSING_TEXT = "–"
 
@@ -201,29 +202,41 @@ def _csv_cell(v):
     return str(v)
 
 
-def to_csv(table, path=None, *, comments=True):
-    """The raw columns as CSV at full precision, after ``#`` lines with the title and caption.
+def csv_metadata_path(path):
+    """The metadata sidecar of CSV file ``path``: ``<path>-metadata.json`` (the CSV on the Web convention)."""
+    path = Path(path)
+    return path.with_name(path.name + "-metadata.json")
+
+
+def to_csv(table, path=None, *, comments=False, sidecar=True):
+    """The raw columns as plain CSV at full precision; the title, caption and notes go to a JSON sidecar.
+
+    The file has one header line and one line per row, so ``pandas.read_csv(path)``, spreadsheets and
+    ``csv.DictReader`` read it as it is. Given ``path``, the provenance is written beside it as
+    ``<path>-metadata.json`` (:func:`csv_metadata_path`; W3C CSV on the Web names, ``dc:title`` and
+    ``dc:description``, plus ``notes`` and the printed column labels), which :meth:`Table.from_csv` reads back.
 
     Parameters
     ----------
     table : Table
     path : str or os.PathLike, optional
-        Also write the text there.
+        Also write the text there (and the sidecar).
     comments : bool, optional
-        Write the title, caption and notes as leading ``# title: ...``, ``# caption: ...`` and
-        ``# note: ...`` lines (default). Most CSV readers skip them with a comment option
-        (``Table.from_csv`` reads them back).
+        Put the title, caption and notes in leading ``# title: ...`` lines instead (off by default: most CSV
+        readers need a comment option for them; ``Table.from_csv`` still reads such files).
+    sidecar : bool, optional
+        Write the metadata sidecar when ``path`` is given (default).
 
     Returns
     -------
     str
+        The CSV text.
 
     Examples
     --------
     >>> from meshlines.reports import Table
     >>> text = to_csv(Table([{"t": 0.1, "ok": True, "x": None}], caption="seed 3"))
     >>> print(text, end="")
-    # caption: seed 3
     t,ok,x
     0.1,true,
     >>> Table.from_csv(text).rows
@@ -239,7 +252,20 @@ def to_csv(table, path=None, *, comments=True):
     w.writerow(table.columns)
     for row in table.rows:
         w.writerow([_csv_cell(row.get(c)) for c in table.columns])
-    return _write(buf.getvalue(), path)
+    text = _write(buf.getvalue(), path)
+    if path is not None and sidecar:
+        import json
+
+        meta = {
+            "@context": "http://www.w3.org/ns/csvw",
+            "url": Path(path).name,
+            "dc:title": table.title,
+            "dc:description": table.caption,
+            "notes": list(table.notes),
+            "tableSchema": {"columns": [{"name": c, "titles": table.label(c)} for c in table.columns]},
+        }
+        csv_metadata_path(path).write_text(json.dumps(meta, indent=1, ensure_ascii=False) + "\n", "utf-8")
+    return text
 
 
 # ------------------------------------------------------------------------------------------------------------
