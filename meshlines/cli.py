@@ -438,6 +438,8 @@ def _weld(args):
 def _check_file(path):
     p = Path(path)
     if not p.exists():
+        if p.is_symlink():  # exists() follows links: a loop or a dangling link is not "no such file"
+            raise CLIError(f"{path}: a symbolic link that loops or points to nothing")
         raise CLIError(f"{path}: no such file")
     if p.is_dir():
         raise CLIError(f"{path}: is a directory, expected a mesh file")

@@ -17,6 +17,7 @@ Robustness rules followed by every reader:
 
 from __future__ import annotations
 
+import array
 import binascii
 import lzma
 import math
@@ -24,6 +25,7 @@ import numbers
 import os
 import re
 import struct
+import warnings
 import zlib
 
 import numpy as np
@@ -205,7 +207,9 @@ def _read_other(name, ext, weld, weld_tol):
     known = ext in others or any(name.lower().endswith(e) for e in others if e.count(".") > 1)
     if not known:
         more = f"; with meshio: {', '.join(others)}" if others else "; install the 'interop' extra for more"
-        raise _err(name, f"unsupported file extension {ext!r}; supported: {', '.join(_READ_EXTENSIONS)}{more}")
+        raise _err(
+            name, f"unsupported file extension {ext!r}; supported: {', '.join(_READ_EXTENSIONS)}{more}"
+        )
     if not os.path.exists(name):
         raise FileNotFoundError(2, "No such file or directory", name)
     try:
@@ -319,11 +323,24 @@ def _fan(conn, sizes):
         return conn.reshape(-1, 3).copy()
     start = np.concatenate(([0], np.cumsum(sizes)[:-1]))
     ntri = sizes - 2
-    poly = np.repeat(np.arange(sizes.size), ntri)
     first = np.concatenate(([0], np.cumsum(ntri)[:-1]))
-    j = np.arange(int(ntri.sum())) - np.repeat(first, ntri) + 1
-    s = start[poly]
-    return np.stack([conn[s], conn[s + j], conn[s + j + 1]], axis=1)
+    out = np.empty((int(ntri.sum()), 3), dtype=np.int64)
+    big = np.flatnonzero(sizes > 1024)
+    for p in big.tolist():  # a few huge polygons: slices, no per-corner index arrays
+        s0, o, k = int(start[p]), int(first[p]), int(ntri[p])
+        out[o : o + k, 0] = conn[s0]
+        out[o : o + k, 1] = conn[s0 + 1 : s0 + k + 1]
+        out[o : o + k, 2] = conn[s0 + 2 : s0 + k + 2]
+    small = np.flatnonzero(sizes <= 1024)
+    if small.size:
+        nt = ntri[small]
+        rows = np.repeat(first[small], nt) + (np.arange(int(nt.sum())) - np.repeat(np.cumsum(nt) - nt, nt))
+        j = rows - np.repeat(first[small], nt) + 1
+        s = np.repeat(start[small], nt)
+        out[rows, 0] = conn[s]
+        out[rows, 1] = conn[s + j]
+        out[rows, 2] = conn[s + j + 1]
+    return out
 
 
 def _check_corner_range(name, conn, sizes, n_vertices, *, base=0, lines=None, what="face"):
@@ -504,13 +521,40 @@ def _is_keyword(tok):
     return tok.isascii() and tok[0].isalpha() and tok.replace("_", "").isalnum()
 
 
+_BIG_INDEX = 2**62  # a corner index beyond any mesh (kept in int64 so the range check can name it)
+_OBJ_CORNER_TAIL = re.compile(r"/\S*")
+_OBJ_NOT_CORNER = re.compile(r"[^0-9 \t]")
+_OBJ_TOKEN = re.compile(r"\S+")
+
+
+def _obj_long_face(line, conn, sizes):
+    """Append the corners of a face statement with very many corners to ``conn`` and its size to ``sizes``,
+    parsed by numpy; False (nothing appended) when a token needs the general path (negative, zero or invalid
+    indices, which then get the usual messages)."""
+    body = _OBJ_CORNER_TAIL.sub("", line[2:])  # "12/5/7" -> "12"
+    k = len(body.split(maxsplit=3))
+    if k < 3 or _OBJ_NOT_CORNER.search(body):
+        return False
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        idx = np.fromstring(body, dtype=np.int64, sep=" ")
+    if idx.size < 3 or idx.size != sum(1 for _ in _OBJ_TOKEN.finditer(body)) or idx.min() <= 0:
+        return False
+    conn.frombytes((idx - 1).tobytes())
+    sizes.append(int(idx.size))
+    return True
+
+
 def _read_obj(name, data):
     text = _decode_text(name, data, "OBJ")
     coords, vlines = [], []
-    conn, sizes, flines = [], [], []
+    conn, sizes, flines = array.array("q"), [], []
     pending, pending_line = "", None
     for ln, raw in enumerate(text.splitlines(), 1):
         line = raw.split("#", 1)[0].rstrip()
+        if len(line) > 65536 and not pending and line.startswith("f ") and _obj_long_face(line, conn, sizes):
+            flines.append(ln)  # a huge polygon, read by numpy (8 bytes a corner, no Python objects)
+            continue
         if line.endswith("\\"):  # statement continues on the next line
             if pending_line is None:
                 pending_line = ln
@@ -542,7 +586,7 @@ def _read_obj(name, data):
                 except ValueError:
                     raise _err(name, f"invalid face corner {tok[:30]!r}", line=ln) from None
                 if i > 0:
-                    conn.append(i - 1)
+                    conn.append(min(i - 1, _BIG_INDEX))  # out of range either way, reported below
                 elif i < 0:
                     if nv + i < 0:
                         raise _err(

@@ -95,17 +95,39 @@ class SurfacePoint:
 
     @staticmethod
     def from_dict(d):
+        """The point of a :meth:`to_dict` dict; ids must be JSON integers and parameters JSON numbers (no
+        ``10.7`` or ``"10"`` for a vertex id), else :class:`CurveError`."""
+        if not isinstance(d, dict):
+            raise CurveError(
+                f"point: malformed surface point: expected an object with 'kind', got {type(d).__name__} {d!r:.80}"
+            )
+
+        def ident(x, key):
+            if isinstance(x, bool) or not isinstance(x, int):
+                raise CurveError(f"point: {key!r} must be an integer id, got {x!r:.40} in {d!r:.120}")
+            return x
+
+        def number(x, key):
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise CurveError(f"point: {key!r} must be a number, got {x!r:.40} in {d!r:.120}")
+            return x
+
         try:
             kind = d["kind"]
             if kind == VERTEX:
-                return SurfacePoint.vertex(d["v"])
+                return SurfacePoint.vertex(ident(d["v"], "v"))
             if kind == EDGE:
-                return SurfacePoint.edge(d["a"], d["b"], d["s"])
+                return SurfacePoint.edge(ident(d["a"], "a"), ident(d["b"], "b"), number(d["s"], "s"))
             if kind == FACE:
-                return SurfacePoint.face_point(d["f"], d["verts"], d["bary"])
+                verts, bary = d["verts"], d["bary"]
+                if not isinstance(verts, list) or not isinstance(bary, list):
+                    raise CurveError(f"point: 'verts' and 'bary' must be lists in {d!r:.120}")
+                return SurfacePoint.face_point(
+                    ident(d["f"], "f"), [ident(v, "verts") for v in verts], [number(x, "bary") for x in bary]
+                )
         except (KeyError, TypeError) as e:
-            raise CurveError(f"point: malformed surface point {d!r} ({e})") from e
-        raise CurveError(f"point: unknown kind {d.get('kind')!r}; expected vertex, edge or face")
+            raise CurveError(f"point: malformed surface point {d!r:.120} ({e})") from e
+        raise CurveError(f"point: unknown kind {d.get('kind')!r:.40}; expected vertex, edge or face")
 
 
 def point_faces(mesh, p):
@@ -272,18 +294,28 @@ class SurfaceCurve:
     @classmethod
     def from_json(cls, mesh, source):
         """Read a curve written by :meth:`to_json` (a path or a JSON string) onto ``mesh``."""
-        text = source
+        text, where = source, "curve JSON"
         if isinstance(source, Path) or (isinstance(source, str) and not source.lstrip().startswith("{")):
+            where = str(source)
             try:
-                text = Path(source).read_text()
+                text = Path(source).read_text(encoding="utf-8")
+            except UnicodeDecodeError as e:
+                raise CurveError(f"{source}: not a UTF-8 text file ({e.reason} at byte {e.start})") from e
             except OSError as e:
-                raise CurveError(f"{source}: cannot read curve file ({e})") from e
+                raise CurveError(f"{source}: cannot read curve file ({e.strerror or e})") from e
         try:
             doc = json.loads(text)
         except json.JSONDecodeError as e:
-            raise CurveError(f"curve JSON: not valid JSON ({e})") from e
+            raise CurveError(f"{where}: not valid JSON ({e})") from e
+        except RecursionError:
+            raise CurveError(f"{where}: JSON nested too deeply to be a curve file") from None
         if not isinstance(doc, dict) or "points" not in doc:
-            raise CurveError("curve JSON: missing 'points'")
+            raise CurveError(f"{where}: missing 'points'")
+        fmt = doc.get("format", "meshlines.surface_curve/1")  # files without it are read as version 1
+        if fmt != "meshlines.surface_curve/1":
+            raise CurveError(f"{where}: format {fmt!r:.60}; this meshlines reads 'meshlines.surface_curve/1'")
+        if not isinstance(doc["points"], list):
+            raise CurveError(f"{where}: 'points' must be a list of surface points")
         nv = doc.get("n_vertices")
         if nv is not None and nv != mesh.n_vertices:
             raise CurveError(
@@ -292,7 +324,10 @@ class SurfaceCurve:
         nf = doc.get("n_faces")  # written by to_json as well: same vertex count is not the same mesh
         if nf is not None and nf != mesh.n_faces:
             raise CurveError(f"curve JSON: written for a mesh with {nf} faces, this mesh has {mesh.n_faces}")
-        pts = [SurfacePoint.from_dict(d) for d in doc["points"]]
+        try:
+            pts = [SurfacePoint.from_dict(d) for d in doc["points"]]
+        except CurveError as e:
+            raise CurveError(f"{where}: {e}") from None
         picks = doc.get("picks")
         if picks is not None and (
             not isinstance(picks, list)

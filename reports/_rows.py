@@ -268,6 +268,44 @@ def read_csv_rows(path):
         return parse_csv_lines(fh.read().splitlines(keepends=True))
 
 
+# a results table has at least one of these columns (exports of a store have them all)
+_RESULT_COLUMNS = ("status", "method", "method_name", "trial_key")
+
+
+def _read_json(path):
+    """The JSON value of a file, or ``ValueError`` naming it (undecodable, invalid, nested too deeply)."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return json.load(fh)
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: not a UTF-8 JSON file ({e.reason} at byte {e.start})") from None
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path}: not valid JSON ({e})") from None
+    except RecursionError:
+        raise ValueError(f"{path}: JSON nested too deeply") from None
+
+
+def _result_rows(rows, path):
+    """``rows`` as a list of dicts from a results file, or ``ValueError`` naming the file: every row an
+    object, at least one row, and the columns of a results table (not any CSV)."""
+    if not isinstance(rows, list):
+        raise ValueError(f"{path}: 'rows' must be a JSON list of objects, got {type(rows).__name__}")
+    bad = [i for i, r in enumerate(rows) if not isinstance(r, dict)]
+    if bad:
+        raise ValueError(
+            f"{path}: row {bad[0]} is a {type(rows[bad[0]]).__name__}, not an object of column values"
+        )
+    if not rows:
+        raise ValueError(f"{path}: no result rows; nothing to report")
+    cols = set().union(*(r.keys() for r in rows))
+    if not cols & set(_RESULT_COLUMNS):
+        raise ValueError(
+            f"{path}: not a meshlines results table (none of the columns {', '.join(_RESULT_COLUMNS)}; "
+            f"found {', '.join(sorted(map(str, cols))[:6])})"
+        )
+    return [dict(r) for r in rows]
+
+
 def _sidecar_meta(path):
     path = Path(path)
     for cand in (
@@ -277,8 +315,10 @@ def _sidecar_meta(path):
         path.parent / "metadata.json",
     ):
         if cand.is_file():
-            with open(cand, encoding="utf-8") as fh:
-                return json.load(fh)
+            meta = _read_json(cand)
+            if not isinstance(meta, dict):
+                raise ValueError(f"{cand}: metadata must be a JSON object, got {type(meta).__name__}")
+            return meta
     return {}
 
 
@@ -357,15 +397,22 @@ def _load_path(path):
     if suffix in _STORE_SUFFIXES:
         return _load_store(path)
     if suffix == ".csv":
-        rows, _, _ = read_csv_rows(path)
-        return rows, _sidecar_meta(path)
+        try:
+            rows, _, _ = read_csv_rows(path)
+        except UnicodeDecodeError as e:
+            raise ValueError(f"{path}: not a UTF-8 CSV file ({e.reason} at byte {e.start})") from None
+        except csv.Error as e:
+            raise ValueError(f"{path}: not a readable CSV file ({e})") from None
+        return _result_rows(rows, path), _sidecar_meta(path)
     if suffix == ".json":
-        with open(path, encoding="utf-8") as fh:
-            data = json.load(fh)
+        data = _read_json(path)
         if isinstance(data, list):
-            return [dict(r) for r in data], _sidecar_meta(path)
+            return _result_rows(data, path), _sidecar_meta(path)
         if isinstance(data, dict) and "rows" in data:
-            return [dict(r) for r in data["rows"]], dict(data.get("meta", data.get("metadata", {})))
+            meta = data.get("meta", data.get("metadata", {}))
+            if not isinstance(meta, dict):
+                raise ValueError(f"{path}: 'meta' must be a JSON object, got {type(meta).__name__}")
+            return _result_rows(data["rows"], path), dict(meta)
         raise ValueError(f"{path}: expected a JSON list of rows or an object with 'rows' and 'meta'")
     # an SQLite file with another suffix is still recognised by its header
     with open(path, "rb") as fh:
