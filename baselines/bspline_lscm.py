@@ -68,6 +68,7 @@ __all__ = ["BSplineLSCMFitter", "fit_bspline_lscm", "BSplineLSCM"]
 
 PARAMETERIZATIONS = ("chord", "centripetal", "uniform")
 MATCH_KNOBS = ("scale", "beta")
+UV_MAPS = ("auto", "lscm", "slim")
 
 # 3-point Gauss–Legendre nodes and weights on [0, 1]
 _GL_X = 0.5 + 0.5 * np.array([-math.sqrt(3.0 / 5.0), 0.0, math.sqrt(3.0 / 5.0)])
@@ -356,12 +357,24 @@ class _FitSystem:
             rhs = rhs - A[:, [0, m - 1]] @ C[[0, m - 1]]
         Aff = A[np.ix_(free, free)]
         cond = np.linalg.cond(Aff)
-        if not np.isfinite(cond) or cond > 1e13:
-            raise ValueError(
-                f"n_control: the least-squares system is singular (condition {cond:.3g}): with a = b = 0 "
-                "every knot span needs data (Schoenberg–Whitney); use fewer control points than "
-                f"{m} or a, b > 0"
-            )
+        self.regularised = None
+        if not np.isfinite(cond) or cond > 1e12:
+            # too few data per knot span (Schoenberg–Whitney) for the weights asked: add the smallest length
+            # and curvature ridge that makes the system well posed instead of failing
+            R = (self.G1 + self.G2)[np.ix_(free, free)]
+            eps = 1e-12 * max(float(np.trace(Aff)), 1e-300) / max(float(np.trace(R)), 1e-300)
+            for _ in range(40):
+                B = Aff + eps * R
+                cond = np.linalg.cond(B)
+                if np.isfinite(cond) and cond <= 1e12:
+                    break
+                eps *= 10.0
+            Aff = B
+            rhs = rhs.copy()
+            if not self.closed:  # the fixed end points enter the ridge's right-hand side as well
+                Rfull = self.G1 + self.G2
+                rhs = rhs - eps * (Rfull[:, [0, m - 1]] @ C[[0, m - 1]])
+            self.regularised = {"ridge": float(eps), "condition": float(cond)}
         C[free] = np.linalg.solve(Aff, rhs[free])
         return C
 
@@ -421,29 +434,49 @@ class BSplineLSCMFitter:
         self._patches = {}
 
     # ------------------------------------------------------------------------------------------------
-    def patch_for(self, curve, *, rings=2):
-        """The cached disk patch (with ``uv``, ``uv_mesh`` and ``uv_locator``) for ``curve``."""
+    def patch_for(self, curve, *, rings=2, uv_map="auto"):
+        """The cached disk patch (with ``uv``, ``uv_mesh`` and ``uv_locator``) for ``curve``.
+
+        ``uv_map``: ``"lscm"`` (the paper's map, flips counted in ``n_flipped``), ``"slim"`` (a flip-free
+        map: Tutte's embedding with uniform weights on a circle, which cannot flip a triangle of a disk,
+        improved by libigl's SLIM on the symmetric Dirichlet energy, whose barrier keeps it flip-free), or
+        ``"auto"`` (LSCM when it has no flipped triangle, else SLIM)."""
         m = self.mesh
         whole = is_disk(m)
         seeds = sorted({v for p in curve.points for v in p.verts})
-        key = "whole" if whole else (rings, tuple(seeds))
+        key = ("whole" if whole else (rings, tuple(seeds)), uv_map)
         hit = self._patches.get(key)
         if hit is not None:
             return hit, 0.0
         tic = time.perf_counter()
-        patch = extract_disk_patch(m, seeds, rings=rings)
+        try:
+            patch = extract_disk_patch(m, seeds, rings=rings)
+        except ValueError as e:
+            raise ValueError(_refusal_reason(m, curve, str(e))) from None
         pm = patch.mesh
         i0, i1, d = _pin_vertices(pm)
         patch.b = np.array([i0, i1], dtype=np.int64)
         patch.bc = np.array([[0.0, 0.0], [d, 0.0]])
-        patch.uv = lscm_uv(pm.V, pm.F, patch.b, patch.bc)
+        patch.n_flipped_lscm = None
+        uv = None
+        if uv_map in ("lscm", "auto"):
+            uv = lscm_uv(pm.V, pm.F, patch.b, patch.bc)
+            patch.n_flipped_lscm = _n_flipped(uv, pm.F)
+            patch.uv_map = "lscm"
+        if uv_map == "slim" or (uv_map == "auto" and patch.n_flipped_lscm):
+            flip_free = slim_uv(pm)
+            if flip_free is not None:
+                uv, patch.uv_map = flip_free, "slim"
+            elif uv is None:
+                uv = lscm_uv(pm.V, pm.F, patch.b, patch.bc)
+                patch.n_flipped_lscm = _n_flipped(uv, pm.F)
+                patch.uv_map = "lscm"
+        patch.uv = uv
         patch.uv_mesh = _uv_mesh(pm, patch.uv)
         patch.uv_locator = PlanarLocator(
             patch.uv, pm.F, boundary_vertices=np.flatnonzero(pm.is_boundary_vertex)
         )
-        sa = _signed_areas(patch.uv, pm.F)
-        major = 1.0 if np.sum(sa > 0) >= np.sum(sa < 0) else -1.0
-        patch.n_flipped = int(np.sum(sa * major <= 0))
+        patch.n_flipped = _n_flipped(patch.uv, pm.F)
         self._patches[key] = patch
         return patch, time.perf_counter() - tic
 
@@ -462,6 +495,7 @@ class BSplineLSCMFitter:
         match_knob="scale",
         match_rtol=0.01,
         match_maxeval=60,
+        uv_map="auto",
     ):
         """Fit a regularised cubic B-spline to ``curve`` in the LSCM domain and map it back.
 
@@ -484,7 +518,10 @@ class BSplineLSCMFitter:
         match_rtol : float in (0, 0.5]
             Relative tolerance of matched mode.
         match_maxeval : int >= 5
-            Budget of fits in matched mode.
+            Budget of fits in matched mode per number of control points tried.
+        uv_map : {"auto", "lscm", "slim"}
+            The parameterisation: ``"lscm"`` as in the paper; ``"slim"`` a flip-free map (Tutte's embedding
+            refined by SLIM); ``"auto"`` (default) LSCM unless it flips triangles of the patch, then SLIM.
 
         Returns
         -------
@@ -505,6 +542,7 @@ class BSplineLSCMFitter:
         rings = check_int(rings, name="rings", minimum=0)
         match_rtol = check_in_range(match_rtol, 0.0, 0.5, name="match_rtol", lo_open=True)
         match_maxeval = check_int(match_maxeval, name="match_maxeval", minimum=5)
+        uv_map = check_choice(uv_map, UV_MAPS, name="uv_map")
         if match_distance is not None:
             match_distance = check_weight(match_distance, name="match_distance", positive=True)
             if match_knob == "scale" and a == 0 and b == 0:
@@ -515,6 +553,7 @@ class BSplineLSCMFitter:
         curve, input_cleanup = clean_input(initial)
         closed = curve.closed
         M = len(curve)
+        auto_m = n_control is None
         if n_control is None:
             n_control = max(4, int(round(M / 4)))
         n_control = check_int(n_control, name="n_control", minimum=4)
@@ -528,19 +567,26 @@ class BSplineLSCMFitter:
             match_knob=match_knob,
             match_rtol=match_rtol,
             match_maxeval=match_maxeval,
+            uv_map=uv_map,
         )
 
-        patch, setup = self.patch_for(curve, rings=rings)
+        patch, setup = self.patch_for(curve, rings=rings, uv_map=uv_map)
         ppts = [patch.to_patch(p) for p in curve.points]
         q = np.array([_uv_of(patch, p) for p in ppts])
         u = _parameters(q, closed, parameterization)
-        system = _FitSystem(q, u, n_control, closed)
+        systems = {}
         h_uv = patch.uv_mesh.mean_edge_length
 
-        def run(alpha, beta):
+        def system_for(mm):
+            if mm not in systems:
+                systems[mm] = _FitSystem(q, u, mm, closed)
+            return systems[mm]
+
+        def run(alpha, beta, mm=n_control):
+            system = system_for(mm)
             C = system.solve(alpha, beta)
             chain, n_s, n_cl, stats = self._map_back(patch, system, C, ppts, closed, h_uv)
-            return chain, dict(n_samples=n_s, n_clamped=n_cl, trace=stats)
+            return chain, dict(n_samples=n_s, n_clamped=n_cl, trace=stats, regularised=system.regularised)
 
         info = dict(
             input_cleanup=input_cleanup,
@@ -550,12 +596,27 @@ class BSplineLSCMFitter:
             patch_rings=patch.rings,
             whole_mesh=patch.whole,
             patch_filled=patch.filled,
+            uv_map=patch.uv_map,
             uv_flipped=patch.n_flipped,
+            uv_flipped_lscm=patch.n_flipped_lscm,
             setup_seconds=setup,
         )
+
+        def status_of(extra, info):
+            reasons = []
+            if extra["n_clamped"]:
+                reasons.append(
+                    f"{extra['n_clamped']} of {extra['n_samples']} spline samples left the parameter domain and "
+                    "were clamped to the patch boundary (the result follows the boundary there)"
+                )
+            if patch.n_flipped:
+                reasons.append(f"the {patch.uv_map} map has {patch.n_flipped} flipped triangles")
+            return ("degraded", "; ".join(reasons)) if reasons else ("ok", "")
+
         if match_distance is None:
             chain, extra = run(a * M, b * M)
             info.update(a=a, b=b, alpha=a * M, beta=b * M, **extra)
+            info["status"], info["status_reason"] = status_of(extra, info)
             return finish(
                 mesh,
                 initial,
@@ -578,34 +639,89 @@ class BSplineLSCMFitter:
             s = 10.0**x
             return (s * a, s * b) if match_knob == "scale" else (a, s * b)
 
-        def dist(x):
-            x = float(x)
-            if x not in memo:
-                wa, wb = weights(x)
-                chain, extra = run(wa * M, wb * M)
-                res = finish(
-                    mesh, initial, chain, params=params, info={}, seconds=0.0, closed=closed, tol=tol
-                )
-                d = res.info["distance"]  # computed here (info is lazy)
-                memo[x] = (d, chain, extra)
-            return memo[x][0]
+        # the search compares sampled distances (both curves sampled with step tol, KD-trees; within tol / 2
+        # of the exact Hausdorff distance); the fit returned is measured exactly
+        ref = _Samples(initial.polyline(), tol)
 
-        best, stages = _match_log_weight(dist, match_distance, match_rtol, match_maxeval)
-        d, chain, extra = memo[best]
+        def dist_for(mm):
+            def dist(x):
+                x = float(x)
+                if (mm, x) not in memo:
+                    wa, wb = weights(x)
+                    chain, extra = run(wa * M, wb * M, mm)
+                    res = finish(
+                        mesh, initial, chain, params=params, info={}, seconds=0.0, closed=closed, tol=tol
+                    )
+                    d = ref.hausdorff(_Samples(res.curve.polyline(), tol))
+                    memo[(mm, x)] = (d, chain, extra)
+                return memo[(mm, x)][0]
+
+            return dist
+
+        def err(key):
+            return abs(math.log(max(memo[key][0], 1e-300) / match_distance))
+
+        # the number of control points is chosen too unless the caller fixed it: more when even the weakest
+        # regularisation stays further than the target, fewer when the strongest stays closer, another one
+        # when the distance jumps across the target
+        m_max = max(4, M // 2)  # at most one control point per two data points (well posed)
+        tried, stages = [], {"bracket": 0, "bobyqa": 0, "bisection": 0}
+        m_cur = n_control
+        while True:
+            _, st = _match_log_weight(dist_for(m_cur), match_distance, match_rtol, match_maxeval)
+            for k2, v2 in st.items():
+                stages[k2] += v2
+            tried.append(m_cur)
+            best_key = min(memo, key=err)
+            if abs(memo[best_key][0] / match_distance - 1.0) <= match_rtol or not auto_m:
+                break
+            ds = [v[0] for k2, v in memo.items() if k2[0] == m_cur]
+            if min(ds) > match_distance:
+                nxt = min(m_max, max(m_cur + 1, 2 * m_cur))
+            elif max(ds) < match_distance:
+                nxt = max(4, m_cur // 2)
+            else:
+                nxt = min(m_max, m_cur + max(1, m_cur // 4))
+            if nxt in tried or len(tried) >= 6:
+                break
+            m_cur = nxt
+        best_m, best = best_key
+        _, chain, extra = memo[best_key]
+        final = finish(mesh, initial, chain, params=params, info={}, seconds=0.0, closed=closed, tol=tol)
+        d = final.info["distance"]  # the exact sampled Hausdorff distance of the metric
         wa, wb = weights(best)
         rel = abs(d / match_distance - 1.0)
-        info.update(a=wa, b=wb, alpha=wa * M, beta=wb * M, **extra)
+        matched = bool(rel <= match_rtol)
+        info.update(m=best_m, a=wa, b=wb, alpha=wa * M, beta=wb * M, **extra)
+        if matched:
+            match_status = "matched"
+        else:
+            all_d = [v[0] for v in memo.values()]
+            if min(all_d) > match_distance:
+                why = f"even the closest fit is at {min(all_d):.4g} > target {match_distance:.4g}"
+            elif max(all_d) < match_distance:
+                why = f"even the smoothest fit is at {max(all_d):.4g} < target {match_distance:.4g}"
+            else:
+                why = "the distance jumps across the target between neighbouring weights"
+            match_status = f"not matched: {why}; the closest fit (relative error {rel:.3g}) is returned"
         info.update(
             target=match_distance,
             scale=10.0**best,
             iterations=len(memo),
             match_stages=stages,
+            n_control_tried=tried,
             rel_error=rel,
-            converged=bool(rel <= match_rtol),
+            converged=matched,
+            matched=matched,
+            match_status=match_status,
         )
+        status, reason = status_of(extra, info)
+        if not matched:
+            status, reason = "degraded", "; ".join(r for r in (match_status, reason) if r)
+        info["status"], info["status_reason"] = status, reason
         return finish(
             mesh,
-            curve,
+            initial,
             chain,
             params=params,
             info=info,
@@ -660,15 +776,27 @@ def _match_log_weight(dist, target, rtol, maxeval):
     # 1. geometric bracketing in steps of 10^2
     lo = hi = 0.0
     x_min, x_max, step = -14.0, 14.0, 2.0
+    # (towards weaker weights stop on a plateau: once a step of 10^2 lowers the distance by less than 2 %,
+    # the fit is at its least-squares limit and further steps cannot reach the target either)
     if f(0.0, "bracket") < target:
         while f(hi, "bracket") < target and hi < x_max and len(seen) < maxeval:
             lo, hi = hi, hi + step
     else:
+        prev = None
         while f(lo, "bracket") > target and lo > x_min and len(seen) < maxeval:
+            if prev is not None and seen[lo] >= prev / 1.02:
+                break
+            prev = seen[lo]
             hi, lo = lo, lo - step
     best = min(seen, key=err)
-    if ok(best) or not (seen[lo] <= target <= seen[hi]) or hi <= lo:
-        return best, evals  # matched already, or the target is out of reach (the closest is returned)
+    if ok(best):
+        return best, evals
+    # the distance need not be monotone in the weight: bracket the crossing next to the closest fit
+    xs = sorted(seen)
+    pairs = [(x0, x1) for x0, x1 in zip(xs[:-1], xs[1:]) if (seen[x0] - target) * (seen[x1] - target) <= 0]
+    if not pairs:
+        return best, evals  # the target is out of reach at these weights (the closest is returned)
+    lo, hi = min(pairs, key=lambda p: min(err(p[0]), err(p[1])))
     # 2. nlopt BOBYQA on the bracket, minimising the squared log ratio
     nlopt = import_nlopt()
     opt = nlopt.opt(nlopt.LN_BOBYQA, 1)
@@ -684,22 +812,46 @@ def _match_log_weight(dist, target, rtol, maxeval):
     except (nlopt.RoundoffLimited, nlopt.runtime_error):  # pragma: no cover - BOBYQA gave up early
         pass
     best = min(seen, key=err)
-    # 3. bisection on the tightest bracket seen, as a safeguard
-    for x in seen:
+    # 3. bisection on the tightest bracket seen, as a safeguard (on the sign of d - target at lo)
+    s_lo = seen[lo] <= target
+    for x in sorted(seen):
         if lo < x < hi:
-            if seen[x] <= target:
+            if (seen[x] <= target) == s_lo:
                 lo = x
             else:
                 hi = x
+                break
     while not ok(best) and len(seen) < maxeval and hi - lo > 1e-9:
         mid = 0.5 * (lo + hi)
-        if f(mid, "bisection") <= target:
+        if (f(mid, "bisection") <= target) == s_lo:
             lo = mid
         else:
             hi = mid
         if err(mid) < err(best):
             best = mid
     return best, evals
+
+
+class _Samples:
+    """A polyline sampled with step <= ``step`` and a KD-tree on the samples."""
+
+    def __init__(self, P, step):
+        from scipy.spatial import cKDTree
+
+        P = np.asarray(P, dtype=float)
+        seg = P[1:] - P[:-1]
+        L = np.linalg.norm(seg, axis=1)
+        n = np.maximum(np.ceil(L / step).astype(np.int64), 1)
+        idx = np.repeat(np.arange(len(seg)), n)
+        k = np.arange(idx.size) - np.repeat(np.cumsum(n) - n, n)
+        X = P[idx] + (k / n[idx])[:, None] * seg[idx]
+        self.X = np.vstack([X, P[-1:]])
+        self.tree = cKDTree(self.X)
+
+    def hausdorff(self, other):
+        d1, _ = other.tree.query(self.X, k=1)
+        d2, _ = self.tree.query(other.X, k=1)
+        return float(max(d1.max(), d2.max()))
 
 
 def _uv_of(patch, p):
@@ -727,6 +879,117 @@ def _uv_mesh(pm, uv):
 def _signed_areas(uv, F):
     a, b, c = uv[F[:, 0]], uv[F[:, 1]], uv[F[:, 2]]
     return 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+
+
+def _n_flipped(uv, F):
+    """Triangles whose uv orientation differs from the majority's (or that are degenerate in uv)."""
+    sa = _signed_areas(uv, F)
+    major = 1.0 if np.sum(sa > 0) >= np.sum(sa < 0) else -1.0
+    return int(np.sum(sa * major <= 0))
+
+
+def slim_uv(pm, *, iterations=20):
+    """A flip-free parameterisation of the disk ``pm``, or None when there is none to start from.
+
+    Tutte's embedding (uniform weights, boundary on a circle by arc length; no triangle flips for a
+    3-connected disk, Floater 1997), scaled to the surface's area and refined by libigl's SLIM on the
+    symmetric Dirichlet energy (Rabinovich et al. 2017; the energy is infinite on a flipped triangle, so the
+    map stays flip-free). On long tubular patches Tutte's map squeezes triangles below round-off; then there
+    is no flip-free start and None is returned."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    igl = import_igl()
+    V = np.ascontiguousarray(pm.V, dtype=np.float64)
+    F = np.ascontiguousarray(pm.F, dtype=np.int64)
+    loop = np.asarray(pm.boundary_loops[0], dtype=np.int64)
+    n = len(V)
+    bnd_uv = np.asarray(igl.map_vertices_to_circle(V, loop.astype(np.int32)), dtype=float)
+    E = pm.edges
+    A = sp.coo_matrix((np.ones(2 * len(E)), (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])), shape=(n, n))
+    L = sp.diags(np.asarray(A.sum(axis=1)).ravel()) - A.tocsr()
+    inner = np.setdiff1d(np.arange(n), loop)
+    uv = np.zeros((n, 2))
+    uv[loop] = bnd_uv
+    if inner.size:
+        Lii = L[inner][:, inner].tocsc()
+        rhs = -(L[inner][:, loop] @ bnd_uv)
+        uv[inner] = np.c_[spla.spsolve(Lii, rhs[:, 0]), spla.spsolve(Lii, rhs[:, 1])]
+    area3 = float(pm.face_areas.sum())
+    area2 = abs(float(_signed_areas(uv, F).sum()))
+    if area2 > 0:
+        uv *= math.sqrt(area3 / area2)
+    if _n_flipped(uv, F):  # Tutte's theorem needs a 3-connected patch (no edge joining two boundary vertices
+        return None  # across the inside): no flip-free start, the caller keeps LSCM
+    try:
+        data = igl.slim_precompute(
+            V,
+            F.astype(np.int32),
+            np.asfortranarray(uv),
+            igl.MappingEnergyType.SYMMETRIC_DIRICHLET,
+            np.zeros(0, dtype=np.int32),
+            np.zeros((0, 2)),
+            0.0,
+        )
+        out = np.asarray(igl.slim_solve(data, iterations), dtype=float)[:, :2]
+    except (RuntimeError, ValueError, TypeError, AttributeError):  # pragma: no cover - keep Tutte's map
+        return uv
+    if not np.all(np.isfinite(out)) or _n_flipped(out, F):
+        return uv
+    return out
+
+
+def _refusal_reason(mesh, curve, message):
+    """The refusal of a curve without a disk patch, naming the likely cause: a loop that does not separate the
+    surface (it winds around a handle) or one that does but overlaps itself."""
+    from meshlines.curve_cleanup import find_hairpins
+    from meshlines.metrics import count_self_intersections
+
+    genus = (
+        (2 - mesh.euler_characteristic - len(mesh.boundary_loops)) // 2 if mesh.n_components == 1 else None
+    )
+    separating = _separates(mesh, curve) if curve.closed else None
+    overlaps = count_self_intersections(curve)
+    hp = len(find_hairpins(curve))
+    head = message.split("; the curve may wind around a handle")[0]
+    if curve.closed and separating and (overlaps or hp):
+        why = (
+            f"the loop separates the surface but overlaps itself ({overlaps} touching segment pairs, {hp} "
+            "zero-width hairpins), so the band around it is not a disk; draw a simple loop"
+        )
+    elif curve.closed and separating is False:
+        why = (
+            f"the loop does not separate the surface (genus {genus}): it winds around a handle, and no disk "
+            "contains it"
+        )
+    elif genus == 0 and not overlaps:
+        why = "the mesh is too small or too coarse around the curve for a disk patch"
+    else:
+        why = f"the curve overlaps itself ({overlaps} touching segment pairs) or the mesh has genus {genus}"
+    return f"{head}; {why}; the LSCM baseline needs a disk"
+
+
+def _separates(mesh, curve):
+    """Whether cutting the faces along the edges of a closed vertex/edge loop splits them into >= 2 parts."""
+    import scipy.sparse as sp
+    from scipy.sparse import csgraph
+
+    if any(p.kind != VERTEX for p in curve.points):
+        return None
+    vs = [p.verts[0] for p in curve.points]
+    cut = {tuple(sorted((a, b))) for a, b in zip(vs, vs[1:] + vs[:1], strict=True)}
+    ef = mesh.edge_faces
+    E = mesh.edges
+    keep = [
+        i
+        for i in range(len(E))
+        if ef[i, 0] >= 0 and ef[i, 1] >= 0 and (int(E[i, 0]), int(E[i, 1])) not in cut
+    ]
+    keep = np.asarray(keep, dtype=np.int64)
+    n = mesh.n_faces
+    G = sp.coo_matrix((np.ones(len(keep)), (ef[keep, 0], ef[keep, 1])), shape=(n, n))
+    k, _ = csgraph.connected_components(G, directed=False)
+    return k >= 2
 
 
 def fit_bspline_lscm(mesh, curve, **params):
@@ -787,5 +1050,6 @@ class BSplineLSCM(_SolverEntry):
         match_knob="scale",
         match_rtol=0.01,
         match_maxeval=60,
+        uv_map="auto",
     )
     requirements = ("igl", "nlopt")

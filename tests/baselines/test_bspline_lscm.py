@@ -217,7 +217,8 @@ def test_matched_mode_reports_the_distance_it_matched(hausdorff_calls):
     c = dijkstra_curve(mesh, [3 * k + 2, 12 * k + 20, 21 * k + 5])
     res = BSplineLSCMFitter(mesh).fit(c, match_distance=0.12)
     n = len(hausdorff_calls)
-    assert n == res.info["iterations"]  # one per fit, none for the final result
+    # the search compares KD-tree sampled distances; only the fit returned is measured by the metric
+    assert n == 1 and res.info["iterations"] > 1
     h = mesh.mean_edge_length
     tol = max(min(h / 50.0, 0.12 / 100.0), h / 200.0)
     assert res.info["distance"] == float(hausdorff_distance(c, res.curve, tol=tol))  # (not counted)
@@ -367,7 +368,7 @@ def test_a_loop_around_a_handle_has_no_disk_patch():
         ({"match_distance": 0.1, "a": 0.0, "b": 0.0}, "a, b"),
         ({"match_distance": 0.1, "match_knob": "beta", "b": 0.0}, "b"),
         ({"rings": -1}, "rings"),
-        ({"a": 0.0, "b": 0.0, "n_control": 200}, "n_control"),  # Schoenberg–Whitney
+        ({"uv_map": "conformal"}, "uv_map"),
     ],
 )
 def test_bad_parameters_name_the_argument(kwargs, name):
@@ -393,3 +394,130 @@ def test_unreferenced_vertices_do_not_change_the_fit():
     a, b = fit_bspline_lscm(mesh, c), fit_bspline_lscm(extra, c2)
     assert b.info["whole_mesh"]
     np.testing.assert_allclose(a.curve.positions, b.curve.positions, atol=1e-9)
+
+
+# ----------------------------------------------------------------------------------------------------
+# real-mesh robustness: singular systems, the number of control points, flips, clamping, refusals
+
+
+def test_a_singular_system_is_regularised_not_refused():
+    mesh, k = height_field(12)
+    c = dijkstra_curve(mesh, [2 * k + 2, 10 * k + 9])
+    M = len(c)
+    res = fit_bspline_lscm(mesh, c, a=0.0, b=0.0, n_control=200)  # far more control points than data
+    assert res.info["regularised"] is not None and res.info["regularised"]["condition"] <= 1e12
+    # the minimal ridge keeps an interpolating fit: the result stays close to the data
+    assert hausdorff_distance(c, res.curve, tol=1e-3) < 0.25 * mesh.mean_edge_length
+    assert M < 200 and res.info["status"] in ("ok", "degraded")
+
+
+def test_matched_mode_chooses_the_number_of_control_points():
+    mesh, k = height_field()
+    c = dijkstra_curve(mesh, [3 * k + 2, 12 * k + 20, 21 * k + 5])
+    M = len(c)
+    m0 = max(4, round(M / 4))
+    target = 0.045  # about half an edge: closer than m = M/4 control points can follow (>= 0.061)
+    fixed = BSplineLSCMFitter(mesh).fit(c, match_distance=target, n_control=m0)
+    assert not fixed.info["matched"] and fixed.info["match_status"].startswith("not matched")
+    assert fixed.info["status"] == "degraded" and "not matched" in fixed.info["status_reason"]
+    assert fixed.info["n_control_tried"] == [m0]
+    auto = BSplineLSCMFitter(mesh).fit(c, match_distance=target)
+    assert auto.info["matched"] and auto.info["match_status"] == "matched", auto.info["match_status"]
+    assert auto.info["m"] > m0 and auto.info["n_control_tried"][0] == m0
+    d = hausdorff_distance(c, auto.curve, tol=2e-4)  # independent, finer evaluation
+    assert abs(d / target - 1) < 0.03, d
+
+
+def test_the_failing_matched_call_of_the_cow_returns_a_fit():
+    from meshlines.io import read_mesh
+
+    V, F = read_mesh(shared_mesh("cow.off"))
+    cow = Mesh(V, F)
+    c = dijkstra_curve(cow, [1306, 2735, 2440, 2576])  # raised "singular (condition 1.55e+13)" before
+    res = fit_bspline_lscm(cow, c, match_distance=0.02, match_maxeval=20)
+    SurfaceCurve(cow, res.curve.points)
+    assert res.info["matched"] == (res.info["rel_error"] <= 0.01)
+    assert res.info["matched"] or res.info["match_status"].startswith("not matched")
+    h = cow.mean_edge_length
+    tol = max(min(h / 50, 0.02 / 100), h / 200)
+    assert res.info["distance"] == float(hausdorff_distance(c, res.curve, tol=tol))
+
+
+def test_slim_map_of_a_curved_disk_is_flip_free_and_less_distorted_than_tutte():
+    from meshlines.baselines.bspline_lscm import _n_flipped, _signed_areas, slim_uv
+
+    mesh, _ = height_field(16, noise=0.3)
+    uv = slim_uv(mesh)
+    assert uv is not None and _n_flipped(uv, mesh.F) == 0
+
+    def dirichlet(uv):  # symmetric Dirichlet energy, area weighted (what SLIM minimises)
+        V, F = mesh.V, mesh.F
+        e = 0.0
+        for f in range(len(F)):
+            a, b, c = V[F[f]]
+            x = b - a
+            x /= np.linalg.norm(x)
+            y = np.cross(np.cross(x, c - a), x)
+            y /= np.linalg.norm(y)
+            P = np.array([[(b - a) @ x, (c - a) @ x], [0.0, (c - a) @ y]])
+            Q = np.array([uv[F[f][1]] - uv[F[f][0]], uv[F[f][2]] - uv[F[f][0]]]).T
+            J = Q @ np.linalg.inv(P)
+            area = 0.5 * abs(np.linalg.det(P))
+            e += area * (np.sum(J * J) + np.sum(np.linalg.inv(J) ** 2))
+        return e
+
+    lscm_like = mesh.V[:, :2] * np.sqrt(
+        mesh.face_areas.sum() / abs(_signed_areas(mesh.V[:, :2], mesh.F).sum())
+    )
+    assert dirichlet(uv) <= dirichlet(lscm_like) * 1.0001  # the xy projection is a fair flip-free start too
+    res = fit_bspline_lscm(mesh, dijkstra_curve(mesh, [20, 150, 270]), uv_map="slim")
+    assert res.info["uv_map"] == "slim" and res.info["uv_flipped"] == 0
+
+
+def test_lscm_flips_switch_to_the_flip_free_map_on_a_real_mesh():
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+    from baselines_real import fps_picks
+
+    mesh = Mesh.from_file(shared_mesh("jigsaw_veins.stl"))  # an STL soup: welded by position
+    c = dijkstra_curve(mesh, fps_picks(mesh, 4, 0))
+    lscm = fit_bspline_lscm(mesh, c, uv_map="lscm")
+    auto = fit_bspline_lscm(mesh, c)
+    assert lscm.info["uv_flipped"] > 0 and lscm.info["status"] == "degraded"
+    assert "flipped" in lscm.info["status_reason"]
+    assert auto.info["uv_map"] == "slim" and auto.info["uv_flipped"] == 0
+    assert auto.info["uv_flipped_lscm"] == lscm.info["uv_flipped"]
+    assert auto.ratio < 1.0
+
+
+def test_clamped_samples_make_a_degraded_result():
+    mesh, c = l_shaped_mesh()
+    res = fit_bspline_lscm(mesh, c, b=1e2)
+    assert res.info["n_clamped"] > 0 and res.info["status"] == "degraded"
+    assert "clamped" in res.info["status_reason"]
+    ok = fit_bspline_lscm(*height_field_curve())
+    assert ok.info["n_clamped"] == 0 and ok.info["status"] == "ok" and ok.info["status_reason"] == ""
+
+
+def height_field_curve():
+    mesh, k = height_field()
+    return mesh, dijkstra_curve(mesh, [3 * k + 2, 12 * k + 20, 21 * k + 5])
+
+
+def test_refusals_name_the_cause():
+    from meshlines import SurfacePoint
+    from meshlines.baselines.bspline_lscm import _refusal_reason
+
+    # a loop around the tube of a torus does not separate it: the handle message
+    mesh = torus()
+    loop = dijkstra_curve(mesh, [0, 3, 6], closed=True)
+    with pytest.raises(ValueError, match="does not separate the surface.*handle"):
+        fit_bspline_lscm(mesh, loop)
+    # a separating loop on a sphere that runs back along itself: the overlap, not a handle
+    sphere = icosphere(2)
+    base = dijkstra_curve(sphere, [0, 20, 40], closed=True)
+    vs = [p.verts[0] for p in base.points]
+    nb = [int(v) for v in np.flatnonzero(sphere.vertex_adjacency[vs[1]].toarray().ravel()) if v not in vs]
+    spur = vs[:2] + [nb[0]] + vs[1:]  # ... v1, w, v1 ... : a retraced spur
+    c = SurfaceCurve(sphere, [SurfacePoint.vertex(v) for v in spur], closed=True)
+    msg = _refusal_reason(sphere, c, "mesh: no disk-topology patch (test)")
+    assert "separates the surface but overlaps itself" in msg and "handle" not in msg
