@@ -26,7 +26,7 @@ import warnings
 
 from . import registry as _registry
 
-__all__ = ["load_entry_points", "PluginWarning"]
+__all__ = ["load_entry_points", "PluginWarning", "study_imports", "import_study_modules"]
 
 
 class PluginWarning(UserWarning):
@@ -99,3 +99,81 @@ def load_entry_points(group="meshlines.lines"):
                 stacklevel=2,
             )
     return loaded
+
+
+def study_imports(meta):
+    """The modules a study imports (its ``imports`` key), from a results store's metadata.
+
+    Parameters
+    ----------
+    meta : dict
+        ``ResultsStore.meta()`` or a report's metadata: the study definition is read from ``study_json``
+        (a dict, or its JSON text) or, failing that, from ``study_toml``.
+
+    Returns
+    -------
+    list of str
+        Module names in the study's order (empty when the study imports nothing or no definition is stored).
+
+    Examples
+    --------
+    >>> study_imports({"study_json": {"name": "s", "imports": ["mypkg", "mypkg.lines"]}})
+    ['mypkg', 'mypkg.lines']
+    >>> study_imports({"study_toml": 'name = "s"\\nimports = ["other"]\\n'})
+    ['other']
+    >>> study_imports({})
+    []
+    """
+    import json
+    import tomllib
+
+    definition = meta.get("study_json")
+    if isinstance(definition, str):
+        try:
+            definition = json.loads(definition)
+        except ValueError:
+            definition = None
+    if not isinstance(definition, dict) and isinstance(meta.get("study_toml"), str):
+        try:
+            definition = tomllib.loads(meta["study_toml"])
+        except tomllib.TOMLDecodeError:
+            definition = None
+    if not isinstance(definition, dict):
+        return []
+    mods = definition.get("imports") or []
+    return [m for m in mods if isinstance(m, str)]
+
+
+def import_study_modules(meta):
+    """Import the modules a study imports, so that its plugin methods and datasets are registered here.
+
+    A report, a status or a replay of a study whose TOML says ``imports = ["mypkg"]`` needs ``mypkg``'s
+    registry entries just as the run did.
+
+    Parameters
+    ----------
+    meta : dict
+        See :func:`study_imports`.
+
+    Returns
+    -------
+    list of str
+        The modules imported.
+
+    Raises
+    ------
+    ImportError
+        When one cannot be imported; the message names the module, the study and what to do.
+    """
+    import importlib
+
+    mods = study_imports(meta)
+    for mod in mods:
+        try:
+            importlib.import_module(mod)
+        except ImportError as e:
+            raise ImportError(
+                f"study {meta.get('study')!r} imports {mod!r}, which cannot be imported here ({e}); install "
+                "that package or put its folder on PYTHONPATH"
+            ) from e
+    return mods

@@ -1,16 +1,25 @@
 """Small deterministic meshes for tests and examples (grids, height fields, icospheres, tori).
 
 They are plain constructions, independent of :mod:`meshlines.datasets_gen`, so tests of the generators and
-of the methods do not depend on each other; third-party method packages can use them in their own tests.
+of the methods do not depend on each other; third-party method packages can use them in their own tests,
+together with ``meshlines.testing.conformance`` (:mod:`meshlines.conformance`), the checks every built-in
+method passes: ``conformance.check_lines_method("my_lines")``, ``conformance.check_smoother("my_smoother")``.
 """
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
+from . import conformance  # the interface checks of registry entries, for plugin authors' tests
 from .mesh import Mesh
 
+# importable as ``meshlines.testing.conformance`` too (``from meshlines.testing.conformance import ...``)
+sys.modules.setdefault(__name__ + ".conformance", conformance)
+
 __all__ = [
+    "conformance",
     "grid",
     "height_field",
     "icosphere",

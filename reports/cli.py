@@ -80,6 +80,28 @@ def _resolve(source):
     )
 
 
+def _source_meta(src):
+    """The metadata of a results source (a store's ``meta()``, or what the report loader finds)."""
+    if src.is_file() and src.suffix.lower() in (".sqlite", ".sqlite3", ".db"):
+        from meshlines.studies import ResultsStore
+
+        with ResultsStore(src, create=False) as store:
+            return store.meta()
+    from ._rows import load
+
+    try:
+        return load(src)[1]
+    except (OSError, ValueError):  # the report itself says what is wrong with the source
+        return {}
+
+
+def _import_study_plugins(src):
+    """Import the modules the study imports, so its plugin methods are registered for tables and replays."""
+    from meshlines.plugins import import_study_modules
+
+    return import_study_modules(_source_meta(src))
+
+
 def run(args):
     """Write the report; prints where it went. Returns 0."""
     from meshlines.cli import CLIError, echo
@@ -89,6 +111,7 @@ def run(args):
     if not 0 < args.confidence < 1:
         raise CLIError(f"--confidence: must lie in (0, 1), got {args.confidence}")
     src = _resolve(args.source)
+    _import_study_plugins(src)  # the study's own methods and datasets (its 'imports'), as in its run
     if args.out is not None:
         out = Path(args.out)
     else:

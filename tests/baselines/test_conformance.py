@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -12,7 +10,7 @@ from meshlines.baselines import BaselineResult
 from meshlines.geometry import total_geodesic_curvature
 from meshlines.initial_curves import dijkstra_curve
 from meshlines.metrics import hausdorff_distance
-from meshlines.testing import height_field, icosphere
+from meshlines.testing import conformance, icosphere
 
 BASELINES = ["bspline_lscm", "manifold_spline", "laplacian", "edgeflip_geodesic"]
 
@@ -21,15 +19,8 @@ BASELINES = ["bspline_lscm", "manifold_spline", "laplacian", "edgeflip_geodesic"
 
 
 def problem(name):
-    if name == "noisy_grid":
-        mesh, k = height_field(12, seed=4, noise=0.25)
-        return mesh, dijkstra_curve(mesh, [2 * k + 1, 6 * k + 10, 11 * k + 3])
-    mesh = icosphere(2)
-    if name == "sphere":
-        return mesh, dijkstra_curve(mesh, [0, 5, 9])
-    if name == "sphere_loop":
-        return mesh, dijkstra_curve(mesh, [0, 5, 9, 3], closed=True)
-    raise ValueError(name)
+    """The problems of the conformance checks plugin authors run (``meshlines.testing.conformance``)."""
+    return conformance.smoother_test_problems()[name]
 
 
 def _run(name, mesh, curve, **params):
@@ -57,35 +48,38 @@ def test_all_baselines_are_registered_as_smoothers():
             assert registry.parse_config_id(cid) == (name, combo)
 
 
-@pytest.mark.parametrize("problem_name", ["noisy_grid", "sphere", "sphere_loop"])
-@pytest.mark.parametrize("name", BASELINES)
-def test_output_contract(name, problem_name):
-    mesh, curve = problem(problem_name)
-    if name == "edgeflip_geodesic" and curve.closed:
-        with pytest.raises(CurveError, match="collapsed"):  # a contractible loop shrinks to a point
-            _run(name, mesh, curve)
-        return
-    res = _run(name, mesh, curve)
+def _baseline_extras(res, mesh, curve, problem_name):
+    """What the built-in baselines promise beyond the common contract: a BaselineResult with the input,
+    the parameters and the Hausdorff distance to the input curve."""
     assert isinstance(res, BaselineResult)
-    # a valid surface curve on the input mesh, open/closed as the input
-    assert isinstance(res.curve, SurfaceCurve) and res.curve.mesh is mesh
-    SurfaceCurve(mesh, res.curve.points, closed=res.curve.closed)
-    assert res.curve.closed == curve.closed
     assert res.initial is curve
-    if not curve.closed:
-        assert res.curve.points[0] == curve.points[0] and res.curve.points[-1] == curve.points[-1]
-    # numbers
-    assert math.isfinite(res.K) and math.isfinite(res.K0)
     assert res.K0 == total_geodesic_curvature(curve) and res.K == total_geodesic_curvature(res.curve)
     assert res.seconds >= 0 and isinstance(res.info, dict)
-    assert set(registry.get(name).defaults) <= set(res.params)
     h = mesh.mean_edge_length
     d = res.info["distance"]
     assert abs(d - hausdorff_distance(curve, res.curve, tol=h / 200)) <= h / 50
-    assert np.all(np.isfinite(res.curve.positions))
-    # deterministic: a fresh entry gives the identical curve
-    again = _run(name, mesh, curve)
-    assert again.curve.points == res.curve.points and again.K == res.K
+
+
+@pytest.mark.parametrize("problem_name", ["noisy_grid", "sphere", "sphere_loop"])
+@pytest.mark.parametrize("name", BASELINES)
+def test_output_contract(name, problem_name):
+    """The conformance checks a plugin author runs (meshlines.testing.conformance), plus the baselines' own."""
+    entry = registry.get(name)
+    missing = entry.missing_requirements()
+    if missing:
+        pytest.skip(f"{name} needs {missing}")
+
+    def expect_error(pname, mesh, curve):  # an edge-flip geodesic shrinks a contractible loop to a point
+        return CurveError if name == "edgeflip_geodesic" and curve.closed else None
+
+    def extras(res, mesh, curve, pname):
+        _baseline_extras(res, mesh, curve, pname)
+        assert set(entry.defaults) <= set(res.params)
+
+    runs = conformance.check_smoother(
+        name, {problem_name: problem(problem_name)}, expect_error=expect_error, extra_checks=extras
+    )
+    assert runs == (0 if expect_error(problem_name, *problem(problem_name)) else 1)
 
 
 @pytest.mark.parametrize("name", BASELINES)

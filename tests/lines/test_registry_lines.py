@@ -7,14 +7,13 @@ import sys
 import textwrap
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-import meshlines.datasets_gen as dg
-from meshlines import Mesh, SurfacePoint, registry
-from meshlines.lines import LineSet, zero_crossings
+from meshlines import Mesh, registry
+from meshlines.lines import zero_crossings
 from meshlines.methods._lines_registry import register_all
 from meshlines.plugins import PluginWarning, load_entry_points
+from meshlines.testing import conformance
 
 register_all()  # idempotent; meshlines.methods calls it too once the lead wires it in
 BUILTIN = [
@@ -56,39 +55,11 @@ def isolated_registry(monkeypatch):
 
 @pytest.fixture(scope="module")
 def tiny_meshes():
-    e = dg.ellipsoid(1.5, 1.0, 0.7, resolution=2)  # closed, 320 faces
-    g = dg.polynomial_graph([0.4, 0.1, -0.3, 0.3, 0.2, -0.1, 0.25], n=9)  # open, with boundary
-    return {"ellipsoid": (e.V, e.F), "graph": (g.V, g.F)}
+    return conformance.lines_test_meshes()  # the meshes of the checks plugin authors run
 
 
 def check_contract(ls, mesh):
-    assert isinstance(ls, LineSet)
-    assert ls.n_vertices == mesh.n_vertices and ls.n_faces == mesh.n_faces
-    assert np.all(np.isfinite(ls.positions)) and np.all(np.isfinite(ls.strength))
-    assert ls.type_names and all(isinstance(t, str) and t for t in ls.type_names)
-    ls.validate(mesh)  # faces, barycentrics and positions agree with the mesh
-    F = mesh.F
-    for i in range(len(ls)):
-        seg = ls.segment(i)
-        for p, P in ((seg.p, ls.positions[i, 0]), (seg.q, ls.positions[i, 1])):
-            assert isinstance(p, SurfacePoint)
-            assert set(p.verts) <= set(F[seg.face].tolist())  # the point lies in the segment's face
-            if p.kind == "edge":
-                assert mesh.edge_id(*p.verts) >= 0
-            assert np.allclose(p.position(mesh.V), P, atol=1e-12)
-    ls.polylines()
-    back = LineSet.from_json(ls.to_json(), mesh=mesh)
-    assert np.array_equal(back.positions, ls.positions)
-
-
-def same(a, b):
-    return (
-        a.type_names == b.type_names
-        and np.array_equal(a.faces, b.faces)
-        and np.array_equal(a.bary, b.bary)
-        and np.array_equal(a.strength, b.strength)
-        and np.array_equal(a.types, b.types)
-    )
+    conformance.check_line_set(ls, mesh)
 
 
 def test_builtin_entries_are_registered_as_lines():
@@ -105,20 +76,11 @@ def test_builtin_entries_are_registered_as_lines():
 def test_every_lines_method_satisfies_the_contract(name, mesh_name, tiny_meshes, isolated_registry):
     if name == EXTERNAL:
         registry.register(ExternalHeightLines)  # registered from outside the package, as a user would
-    entry = registry.get(name)
-    V, F = tiny_meshes[mesh_name]
-    mesh = Mesh(V, F)
-    skip, reason = entry.skip(mesh=mesh)
-    if skip:
-        pytest.skip(reason)
-    for params in registry.expand_grid(entry.parameters):
-        ls = entry.run(mesh, **params)
-        check_contract(ls, mesh)
-        again = entry.run(mesh, **params)  # deterministic, with the per-mesh caches filled
-        fresh = entry.run(Mesh(V, F), **params)  # and on a new mesh without caches
-        assert same(ls, again) and same(ls, fresh)
-    with pytest.raises(ValueError, match="unknown parameter"):
-        entry.run(mesh, no_such_parameter=1)
+    # the same checks a plugin author runs (meshlines.testing.conformance)
+    runs = conformance.check_lines_method(
+        name, {mesh_name: tiny_meshes[mesh_name]}, on_skip=lambda mesh, reason: pytest.skip(reason)
+    )
+    assert runs == max(1, len(registry.expand_grid(registry.get(name).parameters)))
 
 
 def write_plugin(root):
