@@ -150,6 +150,11 @@ def add_arguments(parser):
     p.add_argument("--rerun-skipped", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--fresh", action="store_true", help="discard the stored results and start over")
     p.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="print the number of planned trials (counted without expanding the plan) and exit",
+    )
+    p.add_argument(
         "--timeout",
         type=_positive_float,
         metavar="S",
@@ -181,9 +186,10 @@ def add_arguments(parser):
 def _study_name(text):
     """The study name for NAME: the ``name`` key of a TOML file, else NAME itself."""
     if text.endswith(".toml") or Path(text).is_file():
-        from .config import load_study
+        from .config import load_study, study_definition
 
-        return load_study(text).name
+        name = study_definition(text).get("name")  # without expanding the plan
+        return name if isinstance(name, str) else load_study(text).name
     return text
 
 
@@ -208,6 +214,15 @@ def _fmt_counts(c):
 
 def _run_run(args):
     from .runner import run_study
+
+    if getattr(args, "dry_run", False):
+        from .config import PLAN_MAX_TRIALS, PLAN_WARN_TRIALS, plan_size, study_definition
+
+        size = plan_size(study_definition(args.study))
+        note = " (above the limit: refused)" if size.trials > PLAN_MAX_TRIALS else (
+            " (large: loading it warns)" if size.trials > PLAN_WARN_TRIALS else "")  # fmt: skip
+        _echo(f"{args.study}: plans {size.describe()}{note}")
+        return 0
 
     if args.dask is not None:
         executor, workers, address = "dask", None, args.dask

@@ -78,7 +78,17 @@ from typing import NamedTuple
 
 from .seeds import canonical_json, derive_seed, identity_digest
 
-__all__ = ["Study", "Trial", "StudyInfo", "load_study", "list_studies"]
+__all__ = [
+    "Study", "Trial", "StudyInfo", "load_study", "list_studies", "plan_size", "study_definition", "PlanSize",
+    "PlanSizeWarning",
+    "PLAN_WARN_TRIALS", "PLAN_MAX_TRIALS",
+]  # fmt: skip
+
+#: Above this many planned trials, loading a study warns (:class:`PlanSizeWarning`) before expanding it.
+PLAN_WARN_TRIALS = 100_000
+#: Above this many planned trials a study is refused before expansion: planning alone would take minutes
+#: and gigabytes (2M trials: about 170 s and 5.5 GB), and the store one row per trial.
+PLAN_MAX_TRIALS = 5_000_000
 
 _NAME = re.compile(r"[A-Za-z0-9_.\-]+")
 _TOP_KEYS = {
@@ -173,6 +183,123 @@ def _check_str_list(v, where):
     return list(v)
 
 
+class PlanSizeWarning(UserWarning):
+    """A study plans more than :data:`PLAN_WARN_TRIALS` trials."""
+
+
+class PlanSize(NamedTuple):
+    """The size of a study's plan, counted from its definition without expanding it.
+
+    ``trials`` is exact for definitions :meth:`Study.from_dict` accepts; ``blocks`` lists, per block (the
+    top-level datasets × methods, then each group), ``(group, dataset configurations, method configurations,
+    repetitions)``.
+    """
+
+    trials: int
+    blocks: list
+
+    def describe(self):
+        parts = [
+            f"{'top level' if g is None else g}: {d:,} dataset configurations x {m:,} method configurations "
+            f"x {r} repetitions"
+            for g, d, m, r in self.blocks
+        ]
+        return f"{self.trials:,} trials ({'; '.join(parts)})"
+
+
+def _n_grid(grid):
+    n = 1
+    for v in grid.values():
+        n *= len(v) if isinstance(v, (list, tuple)) else 1
+    return n
+
+
+def _n_methods(pats):
+    from meshlines.registry import parse_config_id
+
+    n = 0
+    for pat in pats if isinstance(pats, (list, tuple)) else []:
+        try:
+            _, params = parse_config_id(pat) if isinstance(pat, str) else ("", {})
+        except ValueError:
+            continue
+        n += _n_grid(params)
+    return n
+
+
+def plan_size(d):
+    """Count the trials a study definition plans, without expanding its grids (cheap for any size).
+
+    Parameters
+    ----------
+    d : dict or Study
+        The TOML structure of a study (or a loaded :class:`Study`, whose plan exists already).
+
+    Returns
+    -------
+    PlanSize
+
+    Examples
+    --------
+    >>> plan_size({"name": "s", "seed": 1, "repetitions": 2, "methods": ["lawonn2014[t=0.5|0.1]"],
+    ...            "datasets": [{"id": "g", "generator": "wavy_grid", "grid": {"n": [9, 11, 13]}}]}).trials
+    12
+    """
+    if isinstance(d, Study):
+        counts = [(b["group"], len(b["datasets"]), len(b["methods"]), b["repetitions"]) for b in d.blocks]
+        return PlanSize(len(d.trials()), counts)
+    if not isinstance(d, dict):
+        raise TypeError(f"study: expected a dict, got {type(d).__name__}")
+
+    def count(entry):
+        return _n_grid(entry.get("grid", {})) if isinstance(entry, dict) and isinstance(
+            entry.get("grid", {}), dict) else 1  # fmt: skip
+
+    raw = d.get("datasets", [])
+    raw = raw if isinstance(raw, list) else []
+    by_id = {e.get("id"): count(e) for e in raw if isinstance(e, dict)}
+    reps = d.get("repetitions", 1)
+    reps = reps if isinstance(reps, int) and not isinstance(reps, bool) and reps > 0 else 1
+    blocks = []
+    if "methods" in d:
+        blocks.append((None, sum(count(e) for e in raw), _n_methods(d["methods"]), reps))
+    groups = d.get("groups", [])
+    for gi, g in enumerate(groups if isinstance(groups, list) else []):
+        if not isinstance(g, dict):
+            continue
+        refs = g.get("datasets", [])
+        nd = sum(
+            by_id.get(r, 0) if isinstance(r, str) else count(r)
+            for r in (refs if isinstance(refs, list) else [])
+        )
+        greps = g.get("repetitions", reps)
+        greps = greps if isinstance(greps, int) and not isinstance(greps, bool) and greps > 0 else reps
+        blocks.append((g.get("id", f"group{gi}"), nd, _n_methods(g.get("methods", [])), greps))
+    return PlanSize(sum(nd * nm * r for _, nd, nm, r in blocks), blocks)
+
+
+def check_plan_size(d, where):
+    """Warn (:class:`PlanSizeWarning`) above :data:`PLAN_WARN_TRIALS` and refuse above
+    :data:`PLAN_MAX_TRIALS` planned trials, before anything is expanded."""
+    import warnings
+
+    size = plan_size(d)
+    if size.trials > PLAN_MAX_TRIALS:
+        raise _err(
+            where,
+            f"plans {size.describe()}, more than the limit of {PLAN_MAX_TRIALS:,}; split the study or shrink "
+            "its grids ('meshlines study run --dry-run' prints the plan size)",
+        )
+    if size.trials > PLAN_WARN_TRIALS:
+        warnings.warn(
+            f"{where}: plans {size.describe()}; expanding it takes about {size.trials / 12_000:.0f} s and "
+            f"{size.trials * 2.8e-6:.1f} GB before the first trial",
+            PlanSizeWarning,
+            stacklevel=3,
+        )
+    return size
+
+
 def _expand(grid):
     from meshlines.registry import expand_grid
 
@@ -248,6 +375,7 @@ class Study:
         imports = _check_str_list(d.get("imports", []), f"{where}: imports")
         for mod in imports:
             importlib.import_module(mod)  # registers the module's methods and datasets here as well
+        check_plan_size(d, where)  # counted before any grid is expanded
 
         def dataset(entry, w):
             _check_keys(entry, _DATASET_KEYS, w)
@@ -486,6 +614,25 @@ def list_studies():
             desc = f"(invalid TOML: {e})"
         out.append(StudyInfo(entry.name[: -len(".toml")], desc, Path(str(entry))))
     return out
+
+
+def study_definition(source):
+    """The raw definition (the TOML structure as a dict, not validated or expanded) of a built-in name, a
+    TOML file, a dict or a :class:`Study`; what :func:`plan_size` counts for ``study run --dry-run``."""
+    if isinstance(source, Study):
+        return source.definition
+    if isinstance(source, dict):
+        return source
+    p = Path(source)
+    if not (p.is_file() or str(source).endswith(".toml")):
+        builtin = {s.name: s.path for s in list_studies()}
+        if str(source) not in builtin:
+            return load_study(source).definition  # the usual error listing the built-in names
+        p = Path(builtin[str(source)])
+    try:
+        return tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as e:
+        raise ValueError(f"{p}: not valid TOML ({e})") from None
 
 
 def load_study(source):
