@@ -74,6 +74,7 @@ __all__ = [
     "LineSetError",
     "zero_crossings",
     "zero_crossings_unsigned",
+    "hermite_crossings",
     "mesh_edge_lines",
     "length_scale",
     "rtsc_feature_size",
@@ -1346,6 +1347,112 @@ def zero_crossings_unsigned(
     if num is not None:
         f, B = _apply_gate(f, B, num, den)
     return _finish(mesh, f, B, Sc, label, meta)
+
+
+def _cubic_root(a, b, c, d, iterations=40):
+    """Per row, a root in ``[0, 1]`` of ``a s³ + b s² + c s + d`` whose values at 0 and 1 differ in sign.
+
+    Bisection (Newton can leave the interval). When the cubic has both critical points inside ``[0, 1]``
+    with values of opposite signs there are three roots, and the middle one, between the critical points, is
+    taken (the rule of rtsc's Hermite zero finding).
+    """
+    lo = np.zeros_like(d)
+    hi = np.ones_like(d)
+    disc = b * b - 3.0 * a * c  # critical points of the cubic: 3a s² + 2b s + c = 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sq = np.sqrt(np.maximum(disc, 0.0))
+        r1 = (-b + sq) / (3.0 * a)
+        r2 = (-b - sq) / (3.0 * a)
+    both = (disc > 0) & (a != 0) & (r1 >= 0) & (r1 <= 1) & (r2 >= 0) & (r2 <= 1)
+
+    def f(s):
+        return ((a * s + b) * s + c) * s + d
+
+    with np.errstate(invalid="ignore"):
+        v1, v2 = f(np.where(both, r1, 0.0)), f(np.where(both, r2, 0.0))
+    three = both & (((v1 < 0) & (v2 >= 0)) | ((v1 > 0) & (v2 <= 0)))
+    lo = np.where(three, np.minimum(r1, r2), lo)
+    hi = np.where(three, np.maximum(r1, r2), hi)
+    flo = f(lo)
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        fm = f(mid)
+        left = ((flo < 0) & (fm >= 0)) | ((flo > 0) & (fm <= 0))
+        hi = np.where(left, mid, hi)
+        lo = np.where(left, lo, mid)
+        flo = np.where(left, flo, fm)
+    return 0.5 * (lo + hi)
+
+
+def hermite_crossings(mesh, faces, bary, values, gradients):
+    """Move the edge end points of zero-crossing segments to the zero of the cubic Hermite interpolant.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    faces : (k,) array_like of int
+    bary : (k, 2, 3) array_like of float
+        Segments as returned by :func:`zero_crossings` (``LineSet.faces``, ``LineSet.bary``).
+    values : (n,) array_like of float
+        The per-vertex field whose zero set the segments are.
+    gradients : (n, 3) array_like of float
+        Its per-vertex gradient.
+
+    Returns
+    -------
+    (k, 2, 3) ndarray of float
+        The barycentric coordinates with every end point on a crossed mesh edge moved to the root in
+        ``[0, 1]`` of ``h(s) = s_a H0(s) + s_b H1(s) + d_a H2(s) + d_b H3(s)``, the cubic with the end values
+        ``s_a, s_b`` and the end slopes ``d = (p_b − p_a)·∇s`` (rtsc's ``find_zero_hermite``, which uses
+        the analytic gradient of ``κ_r sin²θ``); points inside faces (gate cuts) and at vertices are kept.
+        The edge's end points are ordered by vertex id, so both faces of an edge find the same point.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from meshlines import Mesh
+    >>> m = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    >>> x = m.V[:, 0]
+    >>> f = x**3 - 0.125 + 0 * m.V[:, 1]  # zero at x = 0.5, linear interpolation puts it at x = 0.125
+    >>> ls = zero_crossings(m, f)
+    >>> G = np.c_[3 * x**2, 0 * x, 0 * x]
+    >>> B = hermite_crossings(m, ls.faces, ls.bary, f, G)
+    >>> P = np.einsum("kpj,kjc->kpc", B, m.V[m.F[ls.faces]])
+    >>> np.round(P[0, :, 0], 6).tolist()
+    [0.5, 0.5]
+    """
+    B = np.array(bary, dtype=np.float64, copy=True)
+    faces = np.asarray(faces, dtype=np.int64)
+    if not faces.size:
+        return B
+    s = np.asarray(values, dtype=np.float64)
+    G = np.asarray(gradients, dtype=np.float64)
+    F = mesh.F[faces]  # (k, 3)
+    nz = B > 0
+    edge = nz.sum(axis=2) == 2  # (k, 2)
+    kk, ee = np.nonzero(edge)
+    if not kk.size:
+        return B
+    cols = np.argsort(~nz[kk, ee], axis=1, kind="stable")[:, :2]  # the two corners with weight
+    va = F[kk, cols[:, 0]]
+    vb = F[kk, cols[:, 1]]
+    swap = va > vb
+    ca = np.where(swap, cols[:, 1], cols[:, 0])
+    cb = np.where(swap, cols[:, 0], cols[:, 1])
+    va, vb = np.minimum(va, vb), np.maximum(va, vb)
+    sa, sb = s[va], s[vb]
+    cross = (sa < 0) != (sb < 0)
+    e = mesh.V[vb] - mesh.V[va]
+    d0 = np.einsum("ij,ij->i", e, G[va])
+    d1 = np.einsum("ij,ij->i", e, G[vb])
+    a = 2.0 * (sa - sb) + d0 + d1
+    b = 3.0 * (sb - sa) - 2.0 * d0 - d1
+    t = _cubic_root(a, b, d0, sa)
+    t = np.where(cross & np.isfinite(t), t, B[kk, ee, cb])  # keep points on uncrossed edges
+    B[kk, ee, :] = 0.0
+    B[kk, ee, ca] = 1.0 - t
+    B[kk, ee, cb] = t
+    return B
 
 
 def mesh_edge_lines(mesh, edges, *, strength=None, faces=None, label="line", meta=None):

@@ -1,7 +1,8 @@
 """Registration of the feature-line entries (role ``"lines"``).
 
 ``meshlines.methods.__init__`` calls :func:`register_all` so that the registry lists the four feature-line
-methods; calling it again is harmless.
+methods (the survey's, rtsc's suggestive and principal highlights, isophotes and K = 0 / H = 0 lines); calling
+it again is harmless.
 
 Examples
 --------
@@ -27,6 +28,7 @@ from .lines_demarcating import DemarcatingCurves
 from .lines_isophotes import Isophotes
 from .lines_laplacian import LaplacianLines
 from .lines_pel import PhoticExtremumLines
+from .lines_principal import CurvatureZeroLines, PrincipalHighlights
 from .lines_ridges import RidgesValleys
 from .lines_suggestive import SuggestiveContours, SuggestiveHighlights
 
@@ -43,6 +45,8 @@ LINE_ENTRIES = (
     PhoticExtremumLines,
     LaplacianLines,
     ApparentRidges,
+    PrincipalHighlights,
+    CurvatureZeroLines,
 )
 
 

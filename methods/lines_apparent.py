@@ -25,6 +25,8 @@ from meshlines.lines import LineSet, length_scale, near_boundary, zero_crossings
 from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
 
+from .lines_presets import preset_params
+
 __all__ = [
     "apparent_ridges",
     "apparent_ridge_fields",
@@ -644,6 +646,7 @@ def apparent_ridges(
     maximum_test=True,
     cull_backfaces=False,
     boundary_rings=2,
+    preset=None,
 ):
     """Apparent ridges of ``mesh`` for a view: ``D_{t1} q1 = 0`` where ``q1`` is a maximum across the line.
 
@@ -680,6 +683,15 @@ def apparent_ridges(
     boundary_rings : int, optional
         Skip faces with a vertex within this many edge hops of the mesh boundary (default 2), where the
         third-order field is unreliable (:func:`~meshlines.lines.near_boundary`); −1 keeps all.
+    preset : {None, 'rtsc'}, optional
+        ``"rtsc"``: rtsc 1.6's filtering, replacing the parameters above
+        (:data:`~meshlines.methods.lines_presets.RTSC`): ``threshold=√0.1, scale="rtsc"`` is
+        ``draw_face_app_ridges``' rejection of faces and segments with rtsc's ``q1 ≤ ar_thresh /
+        feature_size²`` (``ar_thresh = 0.1``; rtsc's ``q1`` is the square of this ``q1``), with rtsc's
+        sampled feature size; ``min_integral=0`` (rtsc has no line integral), ``cull_backfaces=False`` (rtsc's
+        culling is compiled out), ``boundary_rings=-1``. The defaults draw 1.4–1.6 times less length than rtsc
+        on scans: the bounding-box threshold and the integral filter remove the short fragments that noise
+        leaves. Default None.
 
     Returns
     -------
@@ -721,17 +733,22 @@ def apparent_ridges(
     """
     if not isinstance(mesh, Mesh):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
-    return ApparentRidgeSolver.of(mesh).lines(
-        view=view,
-        camera=camera,
-        threshold=threshold,
-        scale=scale,
-        min_integral=min_integral,
-        derivative=derivative,
-        maximum_test=maximum_test,
-        cull_backfaces=cull_backfaces,
-        boundary_rings=boundary_rings,
+    kw = preset_params(
+        "apparent_ridges",
+        preset,
+        {
+            "threshold": threshold,
+            "scale": scale,
+            "min_integral": min_integral,
+            "derivative": derivative,
+            "maximum_test": maximum_test,
+            "cull_backfaces": cull_backfaces,
+            "boundary_rings": boundary_rings,
+        },
     )
+    ls = ApparentRidgeSolver.of(mesh).lines(view=view, camera=camera, **kw)
+    ls.meta.setdefault("params", {})["preset"] = preset
+    return ls
 
 
 class ApparentRidges(_Entry):
@@ -751,6 +768,7 @@ class ApparentRidges(_Entry):
         "maximum_test": True,
         "cull_backfaces": False,
         "boundary_rings": 2,
+        "preset": None,
     }
 
     def run(self, mesh, **params):

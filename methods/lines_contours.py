@@ -93,7 +93,16 @@ def _radius_strength(mesh, geo, N, Vv, s, camera):
     return rad
 
 
-def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_inside=False, strength="radius"):
+def contours(
+    mesh,
+    *,
+    view=(0.0, 0.0, 1.0),
+    camera=None,
+    kind="smooth",
+    trim_inside=False,
+    strength="radius",
+    preset=None,
+):
     """Contours of ``mesh`` seen from an orthographic direction or a perspective camera.
 
     Parameters
@@ -123,6 +132,10 @@ def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_ins
         this radius, so strokes are thick where the surface turns away slowly (the body of an animal) and
         thin at tight folds (ears, gyri), the "isophote distance" rule of Goodwin et al. 2007 [3]_, and a
         drawing's widths vary instead of being uniform. ``"unit"``: strength 1 (constant width).
+    preset : {None, 'rtsc'}, optional
+        ``"rtsc"``: rtsc 1.6's contours, replacing ``kind``, ``trim_inside`` and ``strength``: smooth
+        contours drawn only where ``κ_r > 0`` (its ``test_c``, ``draw_isolines(ndotv, kr, ...)``), in one
+        width. Default None.
 
     Returns
     -------
@@ -156,6 +169,10 @@ def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_ins
     """
     if not isinstance(mesh, Mesh):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
+    from .lines_presets import preset_params
+
+    kw = preset_params("contours", preset, {"kind": kind, "trim_inside": trim_inside, "strength": strength})
+    kind, trim_inside, strength = kw["kind"], kw["trim_inside"], kw["strength"]
     check_choice(kind, _KINDS, name="kind")
     check_choice(strength, _STRENGTHS, name="strength")
     v, c = _camera(view, camera)
@@ -165,6 +182,7 @@ def contours(mesh, *, view=(0.0, 0.0, 1.0), camera=None, kind="smooth", trim_ins
         "kind": kind,
         "trim_inside": bool(trim_inside),
         "strength": strength,
+        "preset": preset,
     }
     geo = DiffGeo.of(mesh)
     N = geo.normals
@@ -204,6 +222,7 @@ class Contours(_Entry):
         "kind": "smooth",
         "trim_inside": False,
         "strength": "radius",
+        "preset": None,
     }
 
     def run(self, mesh, **params):

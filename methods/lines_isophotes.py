@@ -14,6 +14,7 @@ from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
 
 from .lines_contours import _camera, _check_vec
+from .lines_presets import preset_params
 
 __all__ = ["isophotes", "isophote_levels", "isophote_label", "Isophotes"]
 
@@ -83,7 +84,7 @@ def _illumination(mesh, light, view, camera):
     return np.einsum("ij,ij->i", N, D) * inv, None
 
 
-def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, cull_back=False):
+def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, cull_back=False, preset=None):
     """Isophotes of ``mesh``: the curves ``n·l = c`` for several illumination levels ``c`` (spec §4.9).
 
     Parameters
@@ -109,6 +110,11 @@ def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, 
     cull_back : bool, optional
         Skip faces with ``n·v ≤ 0`` at all three vertices, as rtsc does (default False: isophotes are then
         independent of the view when ``light`` is given).
+    preset : {None, 'rtsc'}, optional
+        ``"rtsc"``: rtsc 1.6's ``draw_isophotes``, replacing ``levels`` and ``cull_back``: ``niso = 20``
+        levels ``j/20`` and faces skipped when back-facing at all three corners. rtsc's light is directional
+        along the camera axis by default (``light_wrt_camera``); for a perspective camera pass
+        ``light=-camera.forward`` to match it (the headlight here is a point light at the eye). Default None.
 
     Returns
     -------
@@ -148,6 +154,8 @@ def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, 
     """
     if not isinstance(mesh, Mesh):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
+    kw = preset_params("isophotes", preset, {"levels": levels, "cull_back": cull_back})
+    levels, cull_back = kw["levels"], kw["cull_back"]
     c = isophote_levels(levels)
     f, lv = _illumination(mesh, light, view, camera)
     v, cam = _camera(view, camera)
@@ -157,6 +165,7 @@ def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, 
         "camera": None if cam is None else cam.tolist(),
         "levels": c.tolist(),
         "cull_back": bool(cull_back),
+        "preset": preset,
     }
     meta = {"method": "isophotes", "params": params}
     names = tuple(isophote_label(x) for x in c)
@@ -211,7 +220,14 @@ class Isophotes(_Entry):
     role = "lines"
     description = "Isophotes: level sets n·l = c of the Lambertian shading (headlight by default), rtsc"
     parameters = {"levels": [4, 10, 20]}
-    defaults = {"light": None, "view": (0.0, 0.0, 1.0), "camera": None, "levels": 4, "cull_back": False}
+    defaults = {
+        "light": None,
+        "view": (0.0, 0.0, 1.0),
+        "camera": None,
+        "levels": 4,
+        "cull_back": False,
+        "preset": None,
+    }
 
     def run(self, mesh, **params):
         return isophotes(mesh, **self.check_params(params))

@@ -9,9 +9,11 @@ import numpy as np
 
 from meshlines._validation import check_choice, check_in_range, check_int
 from meshlines.diffgeo import DiffGeo, face_orientation_signs
-from meshlines.lines import LineSet, near_boundary, zero_crossings_unsigned
+from meshlines.lines import LineSet, length_scale, near_boundary, zero_crossings_unsigned
 from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
+
+from .lines_presets import preset_params
 
 __all__ = ["ridges_valleys", "ridge_fields", "RidgeFields", "RidgesValleys"]
 
@@ -90,7 +92,17 @@ def ridge_fields(mesh, *, derivative="tensor"):
 
 
 def ridges_valleys(
-    mesh, *, threshold=1.0, kind="both", derivative="tensor", umbilic=0.05, max_angle=45.0, boundary_rings=2
+    mesh,
+    *,
+    threshold=1.0,
+    kind="both",
+    derivative="tensor",
+    umbilic=0.05,
+    max_angle=45.0,
+    boundary_rings=2,
+    min_strength=0.0,
+    scale="feature_size",
+    preset=None,
 ):
     """Ridges and valleys of ``mesh``: ``D_{k1} κ1 = 0`` with the extremum and sign conditions (spec §4.3).
 
@@ -117,6 +129,21 @@ def ridges_valleys(
         Skip faces with a vertex within this many edge hops of the mesh boundary (default 2), where the
         one-sided curvature and its derivative are unreliable (:func:`~meshlines.lines.near_boundary`); −1
         keeps all faces.
+    min_strength : float, optional
+        Per-segment filter (rtsc's): a segment is dropped when ``|κ1|`` is below ``min_strength / L`` at both
+        end points (default 0: off).
+    scale : {'feature_size', 'rtsc', 'bbox', 'edge'} or float, optional
+        The length ``L`` of ``min_strength`` (:func:`meshlines.lines.length_scale`; default
+        ``"feature_size"``).
+    preset : {None, 'rtsc'}, optional
+        ``"rtsc"``: rtsc 1.6's filtering, replacing the parameters above
+        (:data:`~meshlines.methods.lines_presets.RTSC`): ``min_strength=0.1, scale="rtsc"`` is its per-segment
+        ``|κ1| > rv_thresh / feature_size`` with ``rv_thresh = 0.1`` (``draw_segment_ridge``), ``threshold=0``
+        since it has no line integral, ``umbilic=0`` and ``max_angle=None`` since ``draw_face_ridges`` tests
+        neither, ``boundary_rings=-1``, and ``derivative="tensor"`` (its ``dcurv[0]``). rtsc also skips faces
+        that are back-facing at all three corners while drawing; here the drawing's hidden-line removal
+        does that. The default line-integral filter keeps 59–67 % of what rtsc draws on scans (it removes
+        short fragments, which is why it is the default). Default None.
 
     Returns
     -------
@@ -157,7 +184,29 @@ def ridges_valleys(
     """
     if not isinstance(mesh, Mesh):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
+    kw = preset_params(
+        "ridges_valleys",
+        preset,
+        {
+            "threshold": threshold,
+            "derivative": derivative,
+            "umbilic": umbilic,
+            "max_angle": max_angle,
+            "boundary_rings": boundary_rings,
+            "min_strength": min_strength,
+            "scale": scale,
+        },
+    )
+    threshold, derivative, umbilic, max_angle = (
+        kw["threshold"],
+        kw["derivative"],
+        kw["umbilic"],
+        kw["max_angle"],
+    )
+    boundary_rings, min_strength, scale = kw["boundary_rings"], kw["min_strength"], kw["scale"]
     thr = check_in_range(threshold, 0.0, None, name="threshold")
+    ms = check_in_range(min_strength, 0.0, None, name="min_strength")
+    tau = ms / length_scale(mesh, scale) if ms > 0 else 0.0
     check_choice(kind, _KINDS, name="kind")
     umb = check_in_range(umbilic, 0.0, 1.0, name="umbilic")
     if max_angle is not None:
@@ -173,8 +222,11 @@ def ridges_valleys(
         "umbilic": umb,
         "max_angle": max_angle,
         "boundary_rings": rings,
+        "min_strength": ms,
+        "scale": scale if isinstance(scale, str) else float(scale),
+        "preset": preset,
     }
-    meta = {"method": "ridges_valleys", "params": params}
+    meta = {"method": "ridges_valleys", "params": params, "min_strength_abs": tau}
     parts = [LineSet.empty(mesh, ("ridge", "valley"), meta=meta)]  # both labels, in this order, always
     for label, sigma in (("ridge", 1.0), ("valley", -1.0)):
         if kind != "both" and kind != label + "s":
@@ -191,6 +243,8 @@ def ridges_valleys(
             label=label,
             meta=meta,
         )
+        if tau > 0 and len(ls):
+            ls = ls.filter_strength(tau)
         parts.append(ls.filter_integral(thr))
     return LineSet.concatenate(parts, meta=meta)
 
@@ -209,6 +263,9 @@ class RidgesValleys(_Entry):
         "umbilic": 0.05,
         "max_angle": 45.0,
         "boundary_rings": 2,
+        "min_strength": 0.0,
+        "scale": "feature_size",
+        "preset": None,
     }
 
     def run(self, mesh, **params):

@@ -7,13 +7,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from meshlines._validation import check_in_range, check_int
+from meshlines._validation import check_choice, check_in_range, check_int
 from meshlines.diffgeo import DiffGeo
-from meshlines.lines import LineSet, length_scale, near_boundary, zero_crossings
+from meshlines.lines import LineSet, hermite_crossings, length_scale, near_boundary, zero_crossings
 from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
 
 from .lines_contours import _camera
+from .lines_presets import preset_params
 
 __all__ = [
     "suggestive_fields",
@@ -24,6 +25,7 @@ __all__ = [
     "SuggestiveHighlights",
 ]
 
+_INTERPOLATIONS = ("linear", "hermite")
 _TINY = 1e-200  # below this sin²θ the view is head-on and ŵ is undefined
 
 
@@ -152,12 +154,14 @@ def _interp(F, faces, bary, field):
     return np.einsum("kpc,kc->kp", bary, field[F[faces]])
 
 
-def _gated_radial_zeros(
-    mesh, sign, *, threshold, fade, scale, min_angle, boundary_rings, label, method, view, camera
-):
+def _gated_radial_zeros(mesh, sign, *, label, method, view, camera, preset, **kw):
     """Shared extraction of suggestive contours (``sign = +1``) and highlights (``sign = −1``)."""
     if not isinstance(mesh, Mesh):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
+    kw = preset_params(method, preset, kw)
+    threshold, fade, scale = kw["threshold"], kw["fade"], kw["scale"]
+    min_angle, boundary_rings, interpolation = kw["min_angle"], kw["boundary_rings"], kw["interpolation"]
+    check_choice(interpolation, _INTERPOLATIONS, name="interpolation")
     thr = check_in_range(threshold, 0.0, None, name="threshold")
     fd = check_in_range(fade, 0.0, None, name="fade")
     ma = check_in_range(min_angle, 0.0, 90.0, name="min_angle", hi_open=True)
@@ -173,6 +177,8 @@ def _gated_radial_zeros(
         "scale": scale if isinstance(scale, str) else float(scale),
         "min_angle": ma,
         "boundary_rings": rings,
+        "interpolation": interpolation,
+        "preset": preset,
     }
     meta = {"method": method, "params": params, "length_scale": L}
     fields = suggestive_fields(mesh, view=view, camera=camera)
@@ -188,6 +194,9 @@ def _gated_radial_zeros(
         ok &= ~(near[F[:, 0]] | near[F[:, 1]] | near[F[:, 2]])
     ls = zero_crossings(mesh, fields.kr, faces=ok, gate=num, label=label)
     faces, bary = ls.faces, ls.bary
+    if interpolation == "hermite" and faces.size:
+        grad = DiffGeo.of(mesh).vertex_gradient(fields.kr)
+        bary = hermite_crossings(mesh, faces, bary, fields.kr, grad)
     # keep the front-facing parts (num > 0 and den > 0, hence num/den > 0) ...
     faces, bary = _clip_positive(F, faces, bary, ndotv)
     if ma > 0:  # ... and, optionally, DeCarlo 2003's θ > θ_c (cos θ < cos θ_c)
@@ -215,6 +224,8 @@ def suggestive_contours(
     scale="feature_size",
     min_angle=0.0,
     boundary_rings=2,
+    interpolation="linear",
+    preset=None,
 ):
     """Suggestive contours of ``mesh`` for one view: ``κ_r = 0`` with ``D_ŵ κ_r > 0`` (spec §4.4).
 
@@ -243,6 +254,17 @@ def suggestive_contours(
     boundary_rings : int, optional
         Skip faces with a vertex within this many edge hops of the mesh boundary (default 2), where the
         curvature derivative is one-sided (:func:`~meshlines.lines.near_boundary`); −1 keeps all faces.
+    interpolation : {'linear', 'hermite'}, optional
+        Where the zero crossings lie on the edges: ``"linear"`` (default) interpolates ``κ_r sin²θ``
+        linearly; ``"hermite"`` takes the root of the cubic Hermite interpolant with the per-vertex gradients
+        (:func:`~meshlines.lines.hermite_crossings`; rtsc's ``use_hermite`` option, which uses the analytic
+        gradient where this uses :meth:`DiffGeo.vertex_gradient <meshlines.diffgeo.DiffGeo.vertex_gradient>`),
+        smoother curves on coarse meshes; the gate cuts stay where the linear segment put them.
+    preset : {None, 'rtsc'}, optional
+        ``"rtsc"``: rtsc 1.6's parameters, replacing the ones above (:data:`~meshlines.methods.lines_presets.RTSC`:
+        ``threshold=0.01`` is its ``sug_thresh``, ``fade=0.03`` its fade divided by ``fs²``,
+        ``scale="rtsc"`` its sampled feature size, ``boundary_rings=-1`` and ``min_angle=0`` since it has
+        neither, linear zero finding since ``use_hermite`` is off). Default None.
 
     Returns
     -------
@@ -295,6 +317,8 @@ def suggestive_contours(
         scale=scale,
         min_angle=min_angle,
         boundary_rings=boundary_rings,
+        interpolation=interpolation,
+        preset=preset,
         label="suggestive_contour",
         method="suggestive_contours",
         view=view,
@@ -312,6 +336,8 @@ def suggestive_highlights(
     scale="feature_size",
     min_angle=0.0,
     boundary_rings=2,
+    interpolation="linear",
+    preset=None,
 ):
     """Suggestive highlights of ``mesh`` for one view: ``κ_r = 0`` with ``D_ŵ κ_r < 0`` (spec §4.9).
 
@@ -336,6 +362,11 @@ def suggestive_highlights(
         Drop points with ``θ ≤ min_angle`` degrees (default 0, off). In ``[0, 90)``.
     boundary_rings : int, optional
         Skip faces within this many edge hops of the boundary (default 2); −1 keeps all faces.
+    interpolation : {'linear', 'hermite'}, optional
+        Zero finding on the edges, as in :func:`suggestive_contours`.
+    preset : {None, 'rtsc'}, optional
+        ``"rtsc"``: rtsc 1.6's parameters (``threshold=0.02`` its ``sh_thresh``, ``fade=0.03``,
+        ``scale="rtsc"``, no boundary rings, no angle limit, linear zero finding). Default None.
 
     Returns
     -------
@@ -373,6 +404,8 @@ def suggestive_highlights(
         scale=scale,
         min_angle=min_angle,
         boundary_rings=boundary_rings,
+        interpolation=interpolation,
+        preset=preset,
         label="suggestive_highlight",
         method="suggestive_highlights",
         view=view,
@@ -397,6 +430,8 @@ class SuggestiveContours(_Entry):
         "scale": "feature_size",
         "min_angle": 0.0,
         "boundary_rings": 2,
+        "interpolation": "linear",
+        "preset": None,
     }
 
     def run(self, mesh, **params):
@@ -418,6 +453,8 @@ class SuggestiveHighlights(_Entry):
         "scale": "feature_size",
         "min_angle": 0.0,
         "boundary_rings": 2,
+        "interpolation": "linear",
+        "preset": None,
     }
 
     def run(self, mesh, **params):
