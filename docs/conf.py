@@ -41,6 +41,9 @@ html_static_path = []
 html_theme = "alabaster"
 html_theme_options = {"page_width": "1100px", "sidebar_width": "230px"}
 html_show_sourcelink = False
+html_copy_source = False
+# MESHLINES_DOCS_QUICK=1 (the test build) leaves out the search index, a fifth of the build's time
+QUICK = os.environ.get("MESHLINES_DOCS_QUICK") == "1"
 
 # Markdown: GitHub-style heading anchors (## 2.3 Geometric kernels -> #23-geometric-kernels), so the section
 # numbers the code cites ("docs/method.md §2.3") are link targets on the site and on the repository page alike.
@@ -125,5 +128,7 @@ def setup(app):
     import numpydoc.numpydoc
 
     app.connect("autodoc-process-docstring", _escape_bars, priority=400)
+    if QUICK:
+        app.connect("builder-inited", lambda app: setattr(app.builder, "search", False))
     # after the extensions' own setup, which binds numpydoc's module-level get_doc_object
     numpydoc.numpydoc.get_doc_object = _numpydoc_with_cached_template()

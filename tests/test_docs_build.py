@@ -79,6 +79,7 @@ def test_sphinx_build_warnings_as_errors(tmp_path):
         os.environ,
         MESHLINES_DOCS_ROOT=str(ROOT),
         MESHLINES_GALLERY_OUT=str(figures),
+        MESHLINES_DOCS_QUICK="1",  # no search index: the rest of the site is built as for users
         MPLBACKEND="Agg",
         VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow",
     )
@@ -98,5 +99,7 @@ def test_sphinx_build_warnings_as_errors(tmp_path):
     assert "sphx_glr_plot_add_your_own_method_001.png" in html  # the figure was captured
     assert "max distance to the exact circles" in html  # the printed output of the run
     assert (out / "_images" / "sphx_glr_plot_add_your_own_method_001.png").stat().st_size > 10_000
-    saved = figures / "plot_add_your_own_method.png"
-    assert saved.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"  # the script saved its figure where told
+    for name in ("plot_add_your_own_method", "plot_smooth_a_curve"):  # the scripts saved their figures
+        assert (figures / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+    smoothing = (out / "auto_examples" / "smoothing" / "plot_smooth_a_curve.html").read_text(encoding="utf-8")
+    assert "K&#39;/K0 = " in smoothing or "K'/K0 = " in smoothing
