@@ -59,6 +59,31 @@ def add_arguments(parser):
         action="store_true",
         help="reference figures by relative path instead of embedding them in index.html",
     )
+    fig = parser.add_argument_group(
+        "figures", "options of the paper figures (override the study's [report.figures] table)"
+    )
+    fig.add_argument(
+        "--camera",
+        default=None,
+        help="auto (fitted to the curves and their allowable region, the default), mesh, a named view "
+        "(+x -x +y -y +z -z iso front back top bottom left right) or an explicit 'px,py,pz;fx,fy,fz;ux,uy,uz' "
+        "(position; focal point; view up)",
+    )
+    fig.add_argument("--size", default=None, metavar="WxH", help="pixels of one panel rendering (640x480)")
+    fig.add_argument("--dpi", type=int, default=None, help="resolution of the composed figures (150)")
+    fig.add_argument(
+        "--format",
+        dest="formats",
+        action="append",
+        choices=("png", "svg", "pdf"),
+        default=None,
+        help="also write figures (and vector drawings of the curves, hidden parts removed) in this format; "
+        "repeatable",
+    )
+    fig.add_argument("--transparent", action="store_true", default=None, help="transparent backgrounds")
+    fig.add_argument(
+        "--no-close-ups", dest="close_ups", action="store_false", default=None, help="leave out close-ups"
+    )
 
 
 def _resolve(source):
@@ -78,6 +103,42 @@ def _resolve(source):
         f"{source}: not a file, and no store {store} for a study of that name "
         f"(run 'meshlines study run {source}' first, or pass the store's path)"
     )
+
+
+def _figure_overrides(args):
+    """The figure options given on the command line (None where not given)."""
+    from meshlines.cli import CLIError
+
+    out = {}
+    cam = getattr(args, "camera", None)
+    if cam is not None and ";" in cam:
+        try:
+            parts = [tuple(float(v) for v in p.split(",")) for p in cam.split(";")]
+        except ValueError as e:
+            raise CLIError(f"--camera: expected 'px,py,pz;fx,fy,fz;ux,uy,uz', got {cam!r}") from e
+        cam = parts
+    if cam is not None:
+        out["camera"] = cam
+    size = getattr(args, "size", None)
+    if size is not None:
+        try:
+            w, h = (int(v) for v in size.lower().split("x"))
+        except ValueError as e:
+            raise CLIError(f"--size: expected WIDTHxHEIGHT in pixels, e.g. 800x600, got {size!r}") from e
+        out["size"] = (w, h)
+    for name in ("dpi", "formats", "transparent", "close_ups"):
+        v = getattr(args, name, None)
+        if v is not None:
+            out[name] = tuple(v) if name == "formats" else v
+    return out
+
+
+def _progress():
+    """Progress lines on stderr (``meshlines.cli.note``: silent under ``-q``)."""
+    import meshlines.cli as cli
+
+    note = getattr(cli, "note", None) or (lambda *lines: cli.echo(*lines, err=True))
+    return lambda message: note(f"report: {message}")
 
 
 def _source_meta(src):
@@ -103,13 +164,20 @@ def _import_study_plugins(src):
 
 
 def run(args):
-    """Write the report; prints where it went. Returns 0."""
+    """Write the report; prints where it went and, on stderr, what it is doing. Returns 0."""
     from meshlines.cli import CLIError, echo
 
     from .report import write_report
 
     if not 0 < args.confidence < 1:
         raise CLIError(f"--confidence: must lie in (0, 1), got {args.confidence}")
+    overrides = _figure_overrides(args)
+    from .figures import figure_options
+
+    try:
+        figure_options(None, **overrides)
+    except ValueError as e:
+        raise CLIError(f"figure options: {e}") from None
     src = _resolve(args.source)
     _import_study_plugins(src)  # the study's own methods and datasets (its 'imports'), as in its run
     if args.out is not None:
@@ -126,6 +194,8 @@ def run(args):
         confidence=args.confidence,
         mesh_for_render="replay" if args.replay else None,
         embed_images=not args.link_images,
+        figure_options=overrides,
+        progress=_progress(),
     )
     echo(
         f"report        {res.html}",

@@ -357,6 +357,7 @@ class DrawWindow:
         self._pv = pv
         self.controller = controller
         self.out = Path(out)
+        self._off_screen = bool(off_screen)
         self.show_region = False
         self.colors = dict(CURVE_COLORS)
         m = controller.mesh
@@ -446,7 +447,33 @@ class DrawWindow:
         self._message(f"saved to {out}")
         return paths
 
-    def screenshot(self, path):
+    def fit_camera(self):
+        """Point the camera at the current curves and their allowable region (the view that sees most of the
+        curves, :func:`meshlines.reports.figures.fit_view`); without curves, the whole mesh from "iso"."""
+        from .figures import fit_view, region_points
+
+        ctl = self.controller
+        curves = [
+            c for c in (ctl.initial, ctl.result.curve if ctl.result is not None else None) if c is not None
+        ]
+        if not curves:
+            self.plotter.camera_position = "iso"
+            self.plotter.reset_camera()
+            return None
+        pts = np.vstack([c.positions for c in curves])
+        nrm = np.vstack([_point_normals(ctl.mesh, c, self._normals) for c in curves])
+        region = region_points(ctl.mesh, curves, int(ctl.params.get("rings", 2)))
+        cam = fit_view(ctl.mesh, pts, nrm, region=region, size=tuple(self.plotter.window_size))
+        self.plotter.camera_position = cam
+        self.plotter.camera.view_angle = 30.0
+        self.plotter.reset_camera_clipping_range()
+        return cam
+
+    def screenshot(self, path, *, fit=None):
+        """Write the window's image; ``fit`` (default: for off-screen windows) first fits the camera to the
+        curves and their allowable region."""
+        if fit if fit is not None else self._off_screen:
+            self.fit_camera()
         self.plotter.render()
         self.plotter.screenshot(str(path))
         return Path(path)
@@ -455,10 +482,10 @@ class DrawWindow:
         self._status_text = text
         self.refresh()
 
-    def _curve_polydata(self, curve):
+    def _curve_polydata(self, curve, lift=1.0):
         pv = self._pv
         m = self.controller.mesh
-        P = curve.positions + self._lift * _point_normals(m, curve, self._normals)
+        P = curve.positions + lift * self._lift * _point_normals(m, curve, self._normals)
         n = len(P)
         ids = list(range(n)) + ([0] if curve.closed else [])
         return pv.PolyData(P, lines=np.array([len(ids), *ids]))
@@ -471,10 +498,12 @@ class DrawWindow:
             p.remove_actor(name, reset_camera=False, render=False)
         width = max(2.0, 3.0 * p.window_size[1] / 768)
         if ctl.initial is not None:
+            # the initial curve is drawn wider and lower, the smoothed one over it: where they coincide the
+            # red shows on both sides of the green
             p.add_mesh(
                 self._curve_polydata(ctl.initial),
                 color=self.colors["initial"],
-                line_width=width,
+                line_width=width * (1.9 if ctl.result is not None else 1.0),
                 name="initial",
                 pickable=False,
                 render_lines_as_tubes=True,
@@ -482,7 +511,7 @@ class DrawWindow:
             )
         if ctl.result is not None:
             p.add_mesh(
-                self._curve_polydata(ctl.result.curve),
+                self._curve_polydata(ctl.result.curve, lift=2.0),
                 color=self.colors["smoothed"],
                 line_width=width,
                 name="smoothed",

@@ -311,7 +311,7 @@ def fit_view(mesh, points, normals, *, region=None, camera="auto", size=(640, 48
         spread = min(np.ptp(sample @ u), np.ptp(sample @ r)) / max(
             np.ptp(sample @ u), np.ptp(sample @ r), 1e-12
         )
-        score = frac + 0.5 * spread + 0.05 * float(d @ upv)
+        score = frac + 0.5 * spread + 0.2 * float(d @ upv)
         if np.linalg.norm(mean_n) > 0:
             # a curve on a patch is best seen from above the patch: along its mean normal
             strength = float(np.linalg.norm(mean_n)) / max(len(N), 1)
@@ -443,7 +443,7 @@ def vector_drawing(mesh, curves, camera, stem, *, formats=("svg",), transparent=
     )  # fmt: skip
     out = {}
     if "svg" in formats:
-        p = stem.with_suffix(".svg")
+        p = stem.parent / (stem.name + ".svg")  # not with_suffix: stems such as "t0.1_n20" contain dots
         p.write_text(svg, encoding="utf-8")
         out["svg"] = p
     if "pdf" in formats:
@@ -460,7 +460,7 @@ def vector_drawing(mesh, curves, camera, stem, *, formats=("svg",), transparent=
             if closed:
                 xy = np.vstack([xy, xy[:1]])
             ax.plot(xy[:, 0], xy[:, 1], color=col, lw=width * 0.75, alpha=alpha, solid_capstyle="round")
-        p = stem.with_suffix(".pdf")
+        p = stem.parent / (stem.name + ".pdf")
         fig.savefig(p, format="pdf", transparent=transparent)
         out["pdf"] = p
     return out
@@ -476,7 +476,7 @@ def export_curves(curves, folder, *, prefix=""):
     for label, c in curves.items():
         if not isinstance(c, SurfaceCurve):
             continue
-        slug = re.sub(r"[^A-Za-z0-9.\-]+", "_", f"{prefix}{label}").strip("_")
+        slug = re.sub(r"[^A-Za-z0-9._\-]+", "_", f"{prefix}{label}").strip("_")
         c.to_json(folder / f"{slug}.json")
         c.to_vtk(folder / f"{slug}.vtk")
         out += [folder / f"{slug}.json", folder / f"{slug}.vtk"]

@@ -137,7 +137,8 @@ def render_panels(
         ``margin`` and ``parts`` (``[(V, F, colour)]`` drawn instead of the mesh, e.g. the two sides of a
         cut). ``None`` leaves a cell empty.
     path : str or os.PathLike
-        The grid PNG; the panels go to ``<stem>_cells/<row>__<column>.png`` beside it, their curves (JSON and
+        The grid PNG; the panels go to ``<stem>_cells/<row>__<column>.png`` beside it (with
+        ``index.json``: file, row, column and title of every panel), their curves (JSON and
         VTK) to ``<stem>_curves/`` and, with ``formats`` svg/pdf, vector drawings of the curves (hidden parts
         removed) to ``<stem>_vector/``.
     caption : str, optional
@@ -293,11 +294,20 @@ def render_panels(
                            transparent=transparent, title=f"{key[0]} · {key[1]}", size=cell_size)  # fmt: skip
 
     titles = {k: panel.get("title") for k, (panel, _) in prepared.items() if panel.get("title")}
+    import json
+
+    index = [
+        {"file": cells[k].name, "row": str(k[0]), "column": str(k[1]), "title": titles.get(k, ""),
+         "note": (notes or {}).get(k, "")}
+        for k in cells
+    ]  # fmt: skip
+    (cell_dir / "index.json").write_text(json.dumps(index, indent=1, ensure_ascii=False), encoding="utf-8")
     if legend is None:
         seen = {}
         for panel, _prep in prepared.values():
             for label, _, col in _named_curves(panel["curves"], panel.get("colors")):
-                seen.setdefault(label, col)
+                if col not in seen.values():  # one key entry per colour
+                    seen.setdefault(label, col)
         legend = list(seen.items())
     compose_grid(
         cells, rows, cols, path, present=set(panels), cell_size=cell_size, caption=caption, title=title,

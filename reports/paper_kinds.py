@@ -325,7 +325,7 @@ def panel_title(row, *, letter=None, head=None, extra=None, width=44):
     body = textwrap.wrap(", ".join(parts), width=width)
     lines = ([first] if first else []) + body
     if extra:
-        lines.append(str(extra))
+        lines += textwrap.wrap(str(extra), width=width)
     return "\n".join(lines)
 
 
@@ -493,6 +493,17 @@ def _convergence(rows, ctx):
         key=lambda rec: (mesh_order.get(rec["mesh"], 0), -to_float(rec["tau"]), -to_float(rec["t"]), rec["n"])
     )
     ctx.add_table("convergence", tab, f"{len(ok)} trials | {ctx.param_summary(ok)}")
+    for rec_mesh in _ordered(rec["mesh"] for rec in tab.rows):
+        for n in sorted({rec["n"] for rec in tab.rows}):
+            sel = [rec for rec in tab.rows if rec["mesh"] == rec_mesh and rec["n"] == n
+                   and (math.isclose(to_float(rec["tau"]), 0.1) or to_float(rec["t"]) == 0)
+                   and (to_float(rec["t"]) != 0 or to_float(rec["tau"]) == 0)]  # fmt: skip
+            if sel:
+                ctx.findings.append(
+                    f"{rec_mesh}, n = {n} (τ = 10 %, t = 0 at τ = 0): K'/K0 "
+                    + ", ".join(f"{to_float(r['ratio_mean']):.3f} at t = {to_float(r['t']):g}" for r in sel)
+                    + "."
+                )
 
     meshes = _ordered(_mesh_label(r) for r in ok)
     taus = sorted({to_float(_p(r, "tau")) for r in ok}, reverse=True)
@@ -690,6 +701,14 @@ def _robustness(rows, ctx):
     order = {g: i for i, g in enumerate(groups)}
     tab.rows.sort(key=lambda rec: order.get(rec["group"], 0))
     ctx.add_table("robustness", tab, f"{len(ok)} trials | {ctx.param_summary(ok)}")
+    ctx.findings.append(
+        "K'/K0 (target t) per setting: "
+        + "; ".join(
+            f"{rec['group']} {to_float(rec['ratio_mean']):.3f} ({to_float(rec.get('t')):g})"
+            for rec in tab.rows
+        )
+        + "."
+    )
     from .paper_plots import plot_category_means, plot_histories
 
     refs = {"ratio": {rec["group"]: rec["t"] for rec in tab.rows if rec.get("t") is not None}}
@@ -911,8 +930,8 @@ def _close_up_panel(problem, result, row, letter, head, *, score=None, centre=No
     return {
         "mesh": problem.mesh,
         "curves": _curves_of(result),
-        "focus_points": _window(curve, centre),
-        "tube": 0.5,
+        "focus_points": _window(curve, centre, 0.18),
+        "tube": 0.35,
         "title": panel_title(row, letter=letter, head=head, extra=_ratio_note(row, edges=True)),
     }
 
@@ -923,7 +942,15 @@ def _cut_panel(problem, result, row, letter):
 
     from meshlines.cut import cut_mesh
 
-    cut = cut_mesh(problem.mesh, result.curve)
+    err = None
+    for tol in (1e-9, 1e-7, 1e-5):  # a curve point within tol of a vertex could leave a sliver face
+        try:
+            cut = cut_mesh(problem.mesh, result.curve, tol=tol)
+            break
+        except ValueError as e:
+            err = e
+    else:
+        raise err
     a, b = np.asarray(cut.left.V), np.asarray(cut.right.V)
     sep = b.mean(axis=0) - a.mean(axis=0)
     P = np.asarray(result.curve.positions)
@@ -1053,8 +1080,8 @@ def _anatomical(rows, ctx):
             substituted.append((f"({letter}) {what} t = {t:g}", avail[0]))
         else:
             missing.append(f"({letter}) {what} t = {t:g} (none of {list(ours)} ran)")
-        for d in avail:
-            letter_of.setdefault((d, t), letter)
+        if avail:  # the first available surface stands for the paper's panel
+            letter_of.setdefault((avail[0], t), letter)
     for ds in datasets:
         for t in ts:
             r = _pick(ok, ds, t)
@@ -1335,7 +1362,7 @@ def _fig23(datasets, pairs, ctx):
             for k, c in enumerate(_close_up_centres(init, score, 3)):
                 panels[(f"{ds}: enlarged", k)] = {
                     "mesh": problem.mesh, "curves": all3, "focus_points": _window(init, c, 0.15), "tube": 0.45,
-                    "title": f"enlarged view {k + 1} of 'All'",
+                    "title": panel_title(row, head=f"enlarged view {k + 1} of 'All'"),
                 }  # fmt: skip
         reproduced.append(
             f"{ds}: Init, Sm., Sp., All" + (" and three enlarged views" if ctx.figures.close_ups else "")
@@ -1439,6 +1466,7 @@ def _gallery(rows, ctx):
             dpi=opts.dpi,
             transparent=opts.transparent,
             formats=opts.formats,
+            export=opts.export_curves,
             title="Gallery over t × n (the parameter overview the domain expert asked for)",
             what=what,
             params=ctx.param_summary(same),

@@ -150,7 +150,9 @@ def _relative_curve(hist):
     K = np.array([to_float(h["K"]) for h in hist])
     K0 = K[0]
     if not (math.isfinite(K0) and K0 >= 0):
-        raise ValueError(f"histories: the initial K (iteration {it[0]:g}) must be finite and >= 0, got {K0!r}")
+        raise ValueError(
+            f"histories: the initial K (iteration {it[0]:g}) must be finite and >= 0, got {K0!r}"
+        )
     if K0 == 0:  # an initial curve that is already geodesic: K/K0 is undefined, the run is left out
         return None
     return it, K / K0

@@ -440,6 +440,7 @@ def gallery(
     transparent=False,
     formats=("png",),
     rings=2,
+    export=True,
 ):
     """Render a grid of results over n (rows) × t (columns): one PNG per cell, a grid image and an HTML page.
 
@@ -474,6 +475,9 @@ def gallery(
         Also write the grid as SVG/PDF beside the PNG.
     rings : int, optional
         Allowable-region rings kept in the camera's frame.
+    export : bool, optional
+        Write every cell's curves (JSON surface points and VTK) to ``<stem>_curves/``; with ``formats``
+        svg/pdf also a vector drawing of each cell's curves (hidden parts removed) to ``<stem>_vector/``.
 
     Returns
     -------
@@ -530,10 +534,29 @@ def gallery(
     rad = radius if radius is not None else max(p[5] for p in prepared.values())
 
     cells = {}
+    from .figures import export_curves, vector_drawing
+
+    vec = [f for f in formats if f in ("svg", "pdf")]
     for k, (V, F, scene, _, _, _) in prepared.items():
-        out = cell_dir / f"t{_slug(k[0])}_n{_slug(k[1])}.png"
+        stem = f"t{_slug(k[0])}_n{_slug(k[1])}"
+        out = cell_dir / f"{stem}.png"
         p = _plot(pv, V, F, scene, rad, cam, cell_size, "", False, None)
         cells[k] = _shot(p, out, transparent)
+        curves = {lab: c for lab, c in _cell_curves(items[k]).items() if hasattr(c, "points")}
+        if export and curves:  # the curves of every cell beside the figure, as JSON and VTK
+            export_curves(curves, path.with_name(path.stem + "_curves"), prefix=f"{stem}__")
+        if vec and curves:
+            from meshlines import Mesh
+
+            m = mesh if isinstance(mesh, Mesh) else Mesh(*mesh, allow_degenerate=True, allow_nonmanifold=True)
+            vector_drawing(m, curves, cam, path.with_name(path.stem + "_vector") / stem, formats=vec,
+                           transparent=transparent, title=f"t = {k[0]:g}, n = {k[1]}", size=cell_size)  # fmt: skip
+
+    import json
+
+    index = [{"file": cells[k].name, "t": k[0], "n": k[1], "title": cell_label(k[0], k[1], items[k], tau)}
+             for k in cells]  # fmt: skip
+    (cell_dir / "index.json").write_text(json.dumps(index, indent=1, ensure_ascii=False), encoding="utf-8")
 
     # grid image: rows n, columns t
 

@@ -166,8 +166,25 @@ def _summary_table(rows, meta, confidence):
     for e in tab.display:
         if e.get("key") in labels:
             e["label"] = labels[e["key"]]
+    # the page shows the main metrics and one trial count, so the table fits a 1280 px window; the CSV keeps
+    # every column
+    shown = [m for m in _MAIN_METRICS if m in metrics] or metrics[:6]
+    keep = [e for e in tab.display if e.get("key") in labels]
+    keep += [e for e in tab.display if e.get("mean") in {f"{m}_mean" for m in shown}]
+    for e in keep:
+        if e.get("mean"):
+            e["label"] = e["mean"][: -len("_mean")]
+    keep.append({"label": "trials", "key": f"{metrics[0]}_n"})
+    tab.display = keep
     tab.title = "Summary by " + ", ".join(labels[b] for b in by)
+    hidden = [m for m in metrics if m not in shown]
+    if hidden:
+        tab.caption = (tab.caption or "") + " Further columns in the CSV: " + ", ".join(hidden) + "."
     return tab
+
+
+#: Metrics the summary table shows on the page (the CSV has all).
+_MAIN_METRICS = ("K0", "K", "ratio", "hausdorff", "f1", "precision", "recall", "iterations", "seconds")
 
 
 # ------------------------------------------------------------------------------------------------------------

@@ -201,7 +201,9 @@ def test_window_headless_picks_sliders_and_screenshot_shows_both_curves(sphere, 
             c = im[..., :3].astype(int)
             return int(((c[..., 0] - c[..., 2] > 40) & (c[..., 1] - c[..., 2] > 15)).sum())
 
-        assert orange(img_r) > 500 and orange(img) < 50  # the region is painted, and only when shown
+        # the region is painted, and only when shown (without it only the blended rim between the wide red
+        # and the green line on top of it passes the colour test)
+        assert orange(img_r) > 500 and orange(img) < 0.02 * orange(img_r)
         win.on_pick(None)  # a click beside the surface does nothing
         assert len(ctl.picks) == 3
     finally:

@@ -16,7 +16,7 @@ from meshlines.studies.config import _configs_dir
 PLANS = {
     "convergence": 2 * 4 * 3 * 2,  # subdivide x t x tau x n
     "robustness": 10 * 5,  # 4 Fig. 19 + 6 Fig. 20 groups x 5 surfaces
-    "benchmark-meshes": 4 * 4,  # (cow, fandisk) x (open, closed) x 4 t
+    "benchmark-meshes": 4 * 4 * 2,  # (cow, fandisk) x (open, closed) x 4 t x n (text 20, caption 300)
     "anatomical": 6 * 2,  # 2 phantoms + 4 shared meshes x 2 t
     "spline-comparison": 2 * 10 * 16,  # 2 curve families x 10 surfaces x 16 configurations
     "gallery": 4 * 2,  # t x n
@@ -85,6 +85,36 @@ def test_the_plans_vary_what_the_figures_vary():
         "laplacian",
         "edgeflip_geodesic",
     }
+
+
+@pytest.mark.realmesh
+def test_gallery_curve_is_ordered_by_t_within_each_row(shared_meshes):
+    """On the built-in gallery's curve t orders the results: within each n (a gallery row) K/K0 does not
+    increase as t decreases, and the smallest t is clearly smoother than the largest."""
+    from meshlines.registry import get
+    from meshlines.reports.paper_kinds import gallery_order_violations
+
+    trials = load_study("gallery").trials()
+    first = trials[0]
+    assert {t.dataset_seed for t in trials} == {first.dataset_seed}
+    problem = build_dataset(first.generator, dict(first.dataset_params, root=str(shared_meshes)),
+                            rng=first.dataset_seed)  # fmt: skip
+    ratios = {}
+    for t in trials:  # as the study runs them: the registry entry with the trial's full parameters
+        res = get(t.method_name).run(problem.mesh, problem.curve, **t.method_params)
+        ratios[(t.method_params["t"], t.method_params["iterations"])] = res.ratio
+    assert gallery_order_violations(ratios) == [], ratios
+    for n in {k[1] for k in ratios}:
+        assert ratios[(0.0, n)] < ratios[(0.5, n)] - 0.1, ratios
+
+
+def test_gallery_order_check_finds_an_unordered_row():
+    from meshlines.reports.paper_kinds import gallery_order_violations
+
+    # the vessel phantom's neck loop as the old gallery had it: t = 0.5 smoother than t = 0.3
+    bad = {(0.5, 20): 0.143, (0.3, 20): 0.200, (0.1, 20): 0.147, (0.0, 20): 0.131}
+    assert gallery_order_violations(bad) == ["n = 20: t = 0.3 gives 0.2 > 0.143 at t = 0.5"]
+    assert gallery_order_violations({(0.5, 20): 0.6, (0.0, 20): 0.6}) == []  # ties are ordered
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -249,9 +279,12 @@ def tiny(name):
         keep = {
             "benchmark-meshes": ("cow-open",),
             "anatomical": ("vessel-phantom", "bone-phantom"),
-            "gallery": ("aneurysm-phantom",),
+            "gallery": ("aneurysm",),
         }[name]
         d["datasets"] = [x for x in d["datasets"] if x["id"] in keep]
+        if name == "gallery":  # the built-in gallery needs the shared aneurysm; the tiny one uses the phantom
+            d["datasets"] = [{"id": "phantom", "generator": "anatomical_loop",
+                              "params": {"surface": "vessel_phantom", "smooth_sigma": 1.0, "resolution": 64}}]  # fmt: skip
         for x in d["datasets"]:
             if "resolution" in x["params"]:
                 x["params"]["resolution"] = 40
