@@ -135,8 +135,26 @@ def _steps():
 STEPS = _steps()
 
 
-def _needed_meshes(text):
-    return sorted({name for name in MESH_NAMES if re.search(rf"(?<![\w.-]){re.escape(name)}", text)})
+def _needed_meshes(text, workdir=None):
+    """Shared mesh files a command or block uses: named in it, or named by a study it runs."""
+    names = {name for name in MESH_NAMES if re.search(rf"(?<![\w.-]){re.escape(name)}", text)}
+    for study in re.findall(r"meshlines study run (\S+)", text):
+        names |= _study_meshes(study, workdir)
+    return sorted(names)
+
+
+def _study_meshes(study, workdir=None):
+    """The real meshes a study's datasets name (``mesh = "cow"``, ``surface = "aneurysm"``)."""
+    import meshlines.studies
+    from meshlines.datasets_gen import real_mesh_catalogue
+
+    path = Path(study) if study.endswith(".toml") else None
+    if path is not None and workdir is not None:
+        path = workdir / path
+    if path is None:
+        path = Path(meshlines.studies.__file__).parent / "configs" / f"{study}.toml"
+    text = path.read_text(encoding="utf-8") if path.is_file() else ""
+    return {m.file for m in real_mesh_catalogue() if re.search(rf"=\s*\"{re.escape(m.name)}\"", text)}
 
 
 @pytest.fixture(scope="module")
@@ -197,8 +215,8 @@ def _env():
     return env
 
 
-def _skip_without_meshes(text):
-    missing = [n for n in _needed_meshes(text) if not (MESHES / n).is_file()]
+def _skip_without_meshes(text, workdir=None):
+    missing = [n for n in _needed_meshes(text, workdir) if not (MESHES / n).is_file()]
     if missing:
         pytest.skip(f"needs the real meshes {missing} in {MESHES} (set MESHLINES_SHARED_MESHES)")
 
@@ -233,7 +251,7 @@ def test_readme_step(kind, line, text, workdir):
     cmd = text
     if cmd in REPLACED:
         cmd = REPLACED[cmd][0].format(root=shlex.quote(str(ROOT)))
-    _skip_without_meshes(text + " " + cmd)
+    _skip_without_meshes(text + " " + cmd, workdir)
     _run(cmd, workdir, f"README.md line {line}")
     for rel in OUTPUTS.get(text, []):
         assert (workdir / rel).exists(), f"README.md line {line}: {text!r} did not write {rel}"
@@ -252,6 +270,8 @@ def test_readme_parsing():
     assert _strip_comment("echo '# not a comment' # a comment") == "echo '# not a comment'"
     assert _needed_meshes("meshlines gallery ../shared/meshes/cow.off x.json") == ["cow.off"]
     assert _needed_meshes("mycow.off") == []
+    assert {"cow.off", "fandisk.off"} <= set(_needed_meshes("meshlines study run geodesic --workers 2"))
+    assert _needed_meshes("meshlines study run table1-demo --workers 2") == []
 
 
 @pytest.mark.slow
