@@ -27,6 +27,8 @@ BUILTIN = [
     "photic_extremum_lines",
     "laplacian_lines",
     "apparent_ridges",
+    "principal_highlights",
+    "curvature_zero_lines",
     "image_space",
 ]
 EXTERNAL = "external_height_lines"
