@@ -72,7 +72,9 @@ METHODS = ("raycast", "depth_buffer")
 
 _CULL = ("closed", "all", "none")
 _S_EPS = 1e-9  # rounding slack of the facing field s
-_CHUNK = 1 << 21  # candidate (face, sample) pairs processed at once by the rasteriser
+_CHUNK = 1 << 19  # candidate (face, sample) pairs processed at once by the rasteriser (about 50 MB)
+_TILE = 1024  # samples per side of a tile of the tiled hidden-line pass
+_HALO = 3  # samples around a tile whose depth the slopes of the tile's samples depend on
 _MAX_SUB = 4096  # sub-intervals per segment at most
 _STRADDLE = 256  # sub-intervals of a segment that crosses the plane of the eye
 
@@ -114,7 +116,27 @@ def _near(camera, V):
     return max(1e-9 * max(zmax, 1e-300), 1e-300)
 
 
-def _raycast_depth(mesh, camera, supersample):
+class _Raster(NamedTuple):
+    """Per-face data of the CPU rasteriser for the faces that can cover a sample centre."""
+
+    rows: int
+    cols: int
+    parallel: bool
+    c0: np.ndarray  # first and last sample column / row of each face's screen bounding box (int64)
+    c1: np.ndarray
+    r0: np.ndarray
+    r1: np.ndarray
+    x0: np.ndarray  # screen position of corner 0
+    y0: np.ndarray
+    e1: np.ndarray  # (k, 2) barycentric l1, l2 as affine functions of the sample position
+    e2: np.ndarray
+    q0: np.ndarray  # z (parallel) or 1/z (perspective) at corner 0, and its changes along l1, l2
+    dq1: np.ndarray
+    dq2: np.ndarray
+    zmax: float  # the largest |depth| of a corner of these faces (scale of the default depth slack)
+
+
+def _raster_setup(mesh, camera, supersample):
     rows, cols = camera.height * supersample, camera.width * supersample
     X, Y, Z = _sample_coords(camera, supersample, mesh.V)
     F = mesh.F
@@ -136,21 +158,34 @@ def _raycast_depth(mesh, camera, supersample):
     area = (xs[1] - xs[0]) * (ys[2] - ys[0]) - (xs[2] - xs[0]) * (ys[1] - ys[0])
     ok &= np.abs(area) > 1e-12
     f = np.flatnonzero(ok)
-    depth = np.full(rows * cols, np.inf)
-    if not f.size:
-        return depth.reshape(rows, cols)
-    c0, r0 = c0[f].astype(np.int64), r0[f].astype(np.int64)
-    w = c1[f].astype(np.int64) - c0 + 1
-    h = r1[f].astype(np.int64) - r0 + 1
-    x = np.stack([c[f] for c in xs], axis=1)
-    y = np.stack([c[f] for c in ys], axis=1)
-    z = np.stack([c[f] for c in zs], axis=1)
+    x = [c[f] for c in xs]
+    y = [c[f] for c in ys]
+    z = [c[f] for c in zs]
     area = area[f]
-    q = z if camera.parallel else 1.0 / z  # linear in screen space
-    # barycentric coordinates l1, l2 and q as affine functions of the sample position (X, Y)
-    e1 = np.stack([(y[:, 2] - y[:, 0]), -(x[:, 2] - x[:, 0])], axis=1) / area[:, None]
-    e2 = np.stack([-(y[:, 1] - y[:, 0]), (x[:, 1] - x[:, 0])], axis=1) / area[:, None]
-    dq1, dq2 = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]
+    q = z if camera.parallel else [1.0 / c for c in z]  # linear in screen space
+    e1 = np.stack([(y[2] - y[0]), -(x[2] - x[0])], axis=1) / area[:, None]
+    e2 = np.stack([-(y[1] - y[0]), (x[1] - x[0])], axis=1) / area[:, None]
+    zmax = float(max(np.abs(c).max() for c in z)) if f.size else 1.0
+    return _Raster(
+        rows, cols, bool(camera.parallel),
+        c0[f].astype(np.int64), c1[f].astype(np.int64), r0[f].astype(np.int64), r1[f].astype(np.int64),
+        x[0], y[0], e1, e2, q[0], q[1] - q[0], q[2] - q[0], zmax,
+    )  # fmt: skip
+
+
+def _raster_window(R, w_r0, w_r1, w_c0, w_c1):
+    """Depth of the samples in rows ``[w_r0, w_r1)`` and columns ``[w_c0, w_c1)`` of the full image: every
+    face whose bounding box meets the window, rasterised over the window's part of it (the same arithmetic
+    as for the whole image, so a window equals the same part of the full map bit for bit)."""
+    wr, wc = w_r1 - w_r0, w_c1 - w_c0
+    depth = np.full(wr * wc, np.inf)
+    f = np.flatnonzero((R.c0 < w_c1) & (R.c1 >= w_c0) & (R.r0 < w_r1) & (R.r1 >= w_r0))
+    if not f.size:
+        return depth.reshape(wr, wc)
+    c0 = np.maximum(R.c0[f], w_c0)
+    r0 = np.maximum(R.r0[f], w_r0)
+    w = np.minimum(R.c1[f], w_c1 - 1) - c0 + 1
+    h = np.minimum(R.r1[f], w_r1 - 1) - r0 + 1
     # tiles: a face's bounding box cut into bands of rows with at most _CHUNK samples each
     band = np.maximum(_CHUNK // w, 1)
     n_tiles = -(-h // band)
@@ -169,21 +204,28 @@ def _raycast_depth(mesh, camera, supersample):
         cnt = count[start:stop]
         rep = np.repeat(np.arange(start, stop), cnt)
         local = np.arange(int(cnt.sum())) - np.repeat(ends[start:stop] - cnt - base, cnt)
-        fi = tf[rep]
-        ww = w[fi]
-        cx = c0[fi] + local % ww
+        li = tf[rep]
+        fi = f[li]
+        ww = w[li]
+        cx = c0[li] + local % ww
         cy = tr0[rep] + local // ww
-        dx = cx - x[fi, 0]
-        dy = cy - y[fi, 0]
-        l1 = e1[fi, 0] * dx + e1[fi, 1] * dy
-        l2 = e2[fi, 0] * dx + e2[fi, 1] * dy
+        del rep, local, ww
+        dx = cx - R.x0[fi]
+        dy = cy - R.y0[fi]
+        l1 = R.e1[fi, 0] * dx + R.e1[fi, 1] * dy
+        l2 = R.e2[fi, 0] * dx + R.e2[fi, 1] * dy
         inside = (l1 >= tol) & (l2 >= tol) & (l1 + l2 <= 1 - tol)
         fi = fi[inside]
-        qq = q[fi, 0] + l1[inside] * dq1[fi] + l2[inside] * dq2[fi]
-        d = qq if camera.parallel else 1.0 / qq
-        np.minimum.at(depth, cy[inside] * cols + cx[inside], d)
+        qq = R.q0[fi] + l1[inside] * R.dq1[fi] + l2[inside] * R.dq2[fi]
+        d = qq if R.parallel else 1.0 / qq
+        np.minimum.at(depth, (cy[inside] - w_r0) * wc + (cx[inside] - w_c0), d)
         start = stop
-    return depth.reshape(rows, cols)
+    return depth.reshape(wr, wc)
+
+
+def _raycast_depth(mesh, camera, supersample):
+    R = _raster_setup(mesh, camera, supersample)
+    return _raster_window(R, 0, R.rows, 0, R.cols), R.zmax
 
 
 def _depth_buffer_depth(mesh, camera, supersample):
@@ -340,13 +382,11 @@ class DepthMap:
         _check_mesh(mesh)
         _check_camera(camera)
         check_choice(method, METHODS, name="method")
-        s = check_int(supersample, name="supersample", minimum=1, maximum=16)
-        if camera.width * s > 16384 or camera.height * s > 16384:
-            raise ValueError(
-                f"supersample: {s} × {camera.width} × {camera.height} pixels exceeds 16384 along a side"
-            )
+        s = _check_supersample(camera, supersample)
         if method == "raycast":
-            return cls(_raycast_depth(mesh, camera, s), camera, s, method=method)
+            depth, zmax = _raycast_depth(mesh, camera, s)
+            slack = np.broadcast_to(1e-9 * zmax, depth.shape)  # one number, no per-sample array
+            return cls(depth, camera, s, uncertainty=slack, method=method)
         depth, quant = _depth_buffer_depth(mesh, camera, s)
         return cls(depth, camera, s, uncertainty=quant, method=method)
 
@@ -377,40 +417,116 @@ class DepthMap:
         -------
         (k,) ndarray of bool
         """
-        P = np.asarray(points, dtype=np.float64).reshape(-1, 3)
         tol = check_in_range(tolerance, 0, None, name="tolerance")
         off = check_in_range(offset, 0, None, name="offset")
-        if normals is not None and off > 0:
-            N = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
-            if N.shape != P.shape:
-                raise ValueError(f"normals: expected shape {P.shape}, got {N.shape}")
-            _, z0 = self.camera.project(P)
-            v = self.camera.to_viewer(P)
-            nv = np.einsum("ij,ij->i", N, v)
-            N = N - 2.0 * np.minimum(nv, 0.0)[:, None] * v  # toward the viewer's side, tangent part kept
-            P = P + (off * self.footprint(z0))[:, None] * N
-        s = self.supersample
-        X, Y, z = _sample_coords(self.camera, s, P)
-        rows, cols = self.depth.shape
-        near = 0.0 if self.camera.parallel else 1e-12
-        with np.errstate(invalid="ignore"):
-            inside = (z > near) & (X >= -0.5) & (X < cols - 0.5) & (Y >= -0.5) & (Y < rows - 0.5)
-        out = np.zeros(P.shape[0], dtype=bool)
-        i = np.flatnonzero(inside)
+        X, Y, z, i = _test_coords(self.camera, self.supersample, points, normals, off)
+        out = np.zeros(X.shape[0], dtype=bool)
+        if i.size:
+            rows, cols = self.depth.shape
+            out[i] = _depth_test(
+                self.depth, self.slope, self.uncertainty, 0, 0, rows, cols, X[i], Y[i], z[i], tol
+            )
+        return out
+
+    @classmethod
+    def visible_tiled(cls, mesh, camera, points, normals=None, *, supersample=2, tolerance=1.0, offset=1.0):
+        """:meth:`visible` of the ``"raycast"`` map of ``mesh``, computed tile by tile: the same answers bit
+        for bit, in memory independent of the image size.
+
+        The image is cut into tiles of 1024 × 1024 samples; for each tile that holds test points, the depth
+        of the tile and a 3-sample margin is rasterised (the slopes of a tile's samples depend on the depth
+        within two samples, the four samples around a point on one more), tested, and dropped. Memory is
+        ``O(m + tile + points)``; the time is that of the full map plus one bounding-box test per face and
+        tile.
+
+        Parameters
+        ----------
+        mesh : Mesh
+        camera : Camera
+        points, normals, tolerance, offset
+            As for :meth:`visible`.
+        supersample : int, optional
+            Samples per pixel along each axis (default 2), in ``[1, 16]``.
+
+        Returns
+        -------
+        (k,) ndarray of bool
+        """
+        _check_mesh(mesh)
+        _check_camera(camera)
+        s = _check_supersample(camera, supersample)
+        tol = check_in_range(tolerance, 0, None, name="tolerance")
+        off = check_in_range(offset, 0, None, name="offset")
+        X, Y, z, i = _test_coords(camera, s, points, normals, off)
+        out = np.zeros(X.shape[0], dtype=bool)
         if not i.size:
             return out
-        x0 = np.floor(X[i]).astype(np.int64)
-        y0 = np.floor(Y[i]).astype(np.int64)
-        best = np.full(i.size, -np.inf)
-        for dy in (0, 1):
-            for dx in (0, 1):
-                r = np.clip(y0 + dy, 0, rows - 1)
-                c = np.clip(x0 + dx, 0, cols - 1)
-                val = self.depth[r, c] + tol * self.slope[r, c] + self.uncertainty[r, c]
-                best = np.maximum(best, val)
-        zi = z[i]
-        out[i] = best >= zi - 1e-9 * np.abs(zi)
+        R = _raster_setup(mesh, camera, s)
+        rows, cols = R.rows, R.cols
+        slack = 1e-9 * R.zmax
+        ty = np.clip(np.floor(Y[i]).astype(np.int64), 0, rows - 1) // _TILE
+        tx = np.clip(np.floor(X[i]).astype(np.int64), 0, cols - 1) // _TILE
+        key = ty * (cols // _TILE + 1) + tx
+        order = np.argsort(key, kind="stable")
+        keys, first = np.unique(key[order], return_index=True)
+        bounds = np.append(first, order.size)
+        for j in range(keys.size):
+            sel = i[order[bounds[j] : bounds[j + 1]]]
+            t_r, t_c = int(ty[order[bounds[j]]]), int(tx[order[bounds[j]]])
+            w_r0, w_c0 = max(t_r * _TILE - _HALO, 0), max(t_c * _TILE - _HALO, 0)
+            w_r1, w_c1 = min((t_r + 1) * _TILE + _HALO, rows), min((t_c + 1) * _TILE + _HALO, cols)
+            depth = _raster_window(R, w_r0, w_r1, w_c0, w_c1)
+            slope = _slope(depth)
+            unc = np.broadcast_to(slack, depth.shape)
+            out[sel] = _depth_test(depth, slope, unc, w_r0, w_c0, rows, cols, X[sel], Y[sel], z[sel], tol)
         return out
+
+
+def _check_supersample(camera, supersample):
+    s = check_int(supersample, name="supersample", minimum=1, maximum=16)
+    if camera.width * s > 16384 or camera.height * s > 16384:
+        raise ValueError(
+            f"supersample: {s} × {camera.width} × {camera.height} pixels exceeds 16384 along a side"
+        )
+    return s
+
+
+def _test_coords(camera, s, points, normals, off):
+    """Sample coordinates ``X, Y``, depths ``z`` of the (offset) test points and the indices ``i`` of those
+    inside the image and in front of the eye (see :meth:`DepthMap.visible`)."""
+    P = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    if normals is not None and off > 0:
+        N = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
+        if N.shape != P.shape:
+            raise ValueError(f"normals: expected shape {P.shape}, got {N.shape}")
+        _, z0 = camera.project(P)
+        v = camera.to_viewer(P)
+        nv = np.einsum("ij,ij->i", N, v)
+        N = N - 2.0 * np.minimum(nv, 0.0)[:, None] * v  # toward the viewer's side, tangent part kept
+        fl = camera.focal_length * s
+        foot = np.full_like(z0, 1.0 / fl) if camera.parallel else np.abs(z0) / fl
+        P = P + (off * foot)[:, None] * N
+    X, Y, z = _sample_coords(camera, s, P)
+    rows, cols = camera.height * s, camera.width * s
+    near = 0.0 if camera.parallel else 1e-12
+    with np.errstate(invalid="ignore"):
+        inside = (z > near) & (X >= -0.5) & (X < cols - 0.5) & (Y >= -0.5) & (Y < rows - 0.5)
+    return X, Y, z, np.flatnonzero(inside)
+
+
+def _depth_test(depth, slope, unc, r_off, c_off, rows, cols, X, Y, z, tol):
+    """The depth test of points at sample coordinates ``X, Y`` with depths ``z`` against maps that hold rows
+    ``r_off ...`` and columns ``c_off ...`` of the ``rows × cols`` image."""
+    x0 = np.floor(X).astype(np.int64)
+    y0 = np.floor(Y).astype(np.int64)
+    best = np.full(X.shape[0], -np.inf)
+    for dy in (0, 1):
+        for dx in (0, 1):
+            r = np.clip(y0 + dy, 0, rows - 1) - r_off
+            c = np.clip(x0 + dx, 0, cols - 1) - c_off
+            val = depth[r, c] + tol * slope[r, c] + unc[r, c]
+            best = np.maximum(best, val)
+    return best >= z - 1e-9 * np.abs(z)
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -601,9 +717,10 @@ def split_visibility(
     check_in_range(tolerance, 0, None, name="tolerance")
     check_in_range(offset, 0, None, name="offset")
     check_choice(cull, _CULL, name="cull")
-    if depth_map is None:
+    tiled = depth_map is None and method == "raycast"  # tile by tile: memory independent of the image size
+    if depth_map is None and not tiled:
         depth_map = DepthMap.build(mesh, camera, method=method, supersample=supersample)
-    else:
+    elif depth_map is not None:
         if not isinstance(depth_map, DepthMap):
             raise TypeError(f"depth_map: expected a DepthMap, got {type(depth_map).__name__}")
         if depth_map.camera != camera:
@@ -613,10 +730,11 @@ def split_visibility(
             camera.width * depth_map.supersample,
         ):
             raise ValueError("depth_map: does not match the camera's image size")
-    s = depth_map.supersample
+    check_choice(method, METHODS, name="method")
+    s = _check_supersample(camera, supersample) if tiled else depth_map.supersample
     meta = dict(lineset.meta)
     meta["visibility"] = {
-        "method": depth_map.method,
+        "method": "raycast" if tiled else depth_map.method,
         "supersample": s,
         "step": step,
         "tolerance": float(tolerance),
@@ -649,7 +767,10 @@ def split_visibility(
     N = np.einsum("kc,kcj->kj", bt, VN[vs])
     nn = np.linalg.norm(N, axis=1, keepdims=True)
     N = np.divide(N, nn, out=np.zeros_like(N), where=nn > 0)
-    flag = depth_map.visible(P, N, tolerance=tolerance, offset=offset)
+    if tiled:
+        flag = DepthMap.visible_tiled(mesh, camera, P, N, supersample=s, tolerance=tolerance, offset=offset)
+    else:
+        flag = depth_map.visible(P, N, tolerance=tolerance, offset=offset)
     if cull != "none":
         cand = np.ones(k, dtype=bool) if cull == "all" else _closed_faces(mesh)[lineset.faces]
         cand &= ~_on_contour_generator(mesh, lineset, camera, VN)
