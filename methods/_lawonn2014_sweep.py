@@ -1622,6 +1622,16 @@ def _fan_examine(M, prm, Pi, Pf, St, Sf, closed, Qi, Qf, qn, n, i, v, Wk, Sc, St
     if run_len_n == 0:
         return 0
     r1 = j - 1
+    wants = False
+    for k in range(r0, r1 + 1):
+        kk = _pyidx(k, qn, err)
+        if err[0]:
+            return 0
+        if _tau_test(prm, _kap_at(M, Qi, Qf, qn, closed, kk, err), Qf[kk, KD], 0.0, _FALSE, 2 * math.pi):
+            wants = True
+            break
+    if not wants:
+        return 0
     ia = r0 - 1
     ib = r1 + 1
     if not closed and (ia < 0 or ib >= n):

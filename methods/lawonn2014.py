@@ -107,8 +107,20 @@ Allowable radius T_i = maximum distance from the original vertex to the vertices
 default 2). Split points copy (origin, T); merged points take the maximum T and the origin of the point with
 that maximum; a deleted redundant point passes its κ_d to its free neighbours (half each).
 
-Mesh boundaries: points are never moved onto boundary vertices, and vertex points at boundary vertices are not
-split. Open curves keep their two end points fixed; closed curves move every point.
+Only points that want to move change (ours, the reading of "reduce the curvature towards the target"): a point
+is deleted as redundant (R3), merged into a fan vertex (H3) or removed as a hairpin tip (H2b) only if its |κ|
+fails the τ test against its own κ_d, exactly as a move or split requires. So t = 1 (κ_d = |κ⁰|) returns the
+input unchanged; before this rule the redundancy deletion cut corners of curves already at their target
+(t = 1 lowered K by 2–16 % on farthest-point curves of real meshes and could delete a pick). On the Table 1
+clean rows the rule changes nothing (identical runs); on one noisy fingerprint case K' moved by 0.4 %.
+**Hairpins (H2b)**: a free point whose two neighbours coincide (the curve retraces itself, |κ| = π) is removed
+with its duplicate neighbour, the survivor taking the three κ_d; the straightening (``straighten="sleeve"``)
+never accepts a path that creates one.
+
+Mesh boundaries: the sweep never moves points onto boundary vertices and does not split vertex points at
+boundary vertices; ``straighten="sleeve"`` may pass through a boundary vertex and moves a curve off one
+across the side inside its fan, so t = 0 reaches the geodesic on meshes with boundary too. Open curves keep
+their two end points fixed (``pinned`` adds more); closed curves move every point.
 
 Implementation
 --------------
@@ -232,8 +244,9 @@ class SmoothingResult:
     reason : str
         Why the run stopped: ``"target_reached"``, ``"no_decrease"``, ``"allowable_region"`` (the last
         iteration was rolled back), ``"curvature_increase"``, ``"geodesic"`` (t = 0 with
-        ``straighten="sleeve"``: the curve passed the geodesic certificate, :attr:`geodesic_gap`) or
-        ``"max_iterations"``.
+        ``straighten="sleeve"``: the curve passed the geodesic certificate, :attr:`geodesic_gap`),
+        ``"contracted"`` (``straighten="sleeve"`` on a contractible loop without a binding region: the
+        iteration that folded the loop onto itself was undone) or ``"max_iterations"``.
     iterations : int
         Number of completed (not rolled back) iterations.
     K0, K : float
@@ -873,7 +886,12 @@ class _Run:
                 self.history.append(self._hist(it, kept, self._max_disp()))
                 self.reason = "allowable_region"
                 break
-            if reason in ("allowable_region", "curvature_increase"):
+            if reason is None or reason in ("target_reached", "no_decrease"):
+                if p["straighten"] == "sleeve" and self._makes_hairpin(self.pts, 0, len(self.pts) - 1):
+                    # a loop shortened onto itself (a contractible loop without a binding region, down to
+                    # a back-and-forth H2b cannot remove): keep the last proper loop
+                    reason = "contracted"
+            if reason in ("allowable_region", "curvature_increase", "contracted"):
                 # restore the curve of the previous iteration, so the result respects the region / monotonicity
                 self._restore(saved)
                 self.reason = reason
@@ -1040,7 +1058,7 @@ class _Run:
                 continue
             ia, ib = i - 1, j  # ib == n only on a closed curve: the anchor is pts[0]
             i = j
-            if ia < 0 or (ib > n - 1 and not self.closed) or len(edges) < 2:
+            if ia < 0 or (ib > n - 1 and not self.closed) or not edges:
                 continue
             A, B = pts[ia], pts[ib % n]
             for crossing, own in self._run_candidates(A.sp, edges, owner, B.sp):
@@ -1109,6 +1127,8 @@ class _Run:
         if self.closed and len(trial) < 3:
             # a contractible loop shortened to nothing: keep it a loop (the region normally binds first)
             return False
+        if self._makes_hairpin(trial, ia, ia + len(new) + 1):
+            return False  # a contractible loop folding onto itself: keep it a loop, not a back-and-forth
         self.pts = trial
         after = self._range_abs(ia, ia + len(new) + 1)
         if self.accept(before, after):
@@ -1116,6 +1136,16 @@ class _Run:
             self._last_run_len = len(new)
             return True
         self.pts = pts
+        return False
+
+    def _makes_hairpin(self, pts, lo, hi):
+        """Whether a point with index in lo - 1 .. hi + 1 of ``pts`` has coinciding neighbours."""
+        n = len(pts)
+        for k in range(lo - 1, hi + 2):
+            if not self.closed and not 0 < k < n - 1:
+                continue
+            if n >= 3 and pts[(k - 1) % n].sp == pts[(k + 1) % n].sp:
+                return True
         return False
 
     def sweep(self):
@@ -1607,6 +1637,10 @@ class _Run:
                     run.append(j)
                     j += 1
                 if not run:
+                    continue
+                # merged only if some point of the run wants to move (fails its τ test); on the list the
+                # loop reads (see the engine's note on rejected merges)
+                if not any(self.tau_test(self.abs_kappa_at(k, pts), pts[k].kd) for k in run):
                     continue
                 ia = run[0] - 1
                 ib = run[-1] + 1

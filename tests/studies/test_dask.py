@@ -81,14 +81,16 @@ def test_dask_scheduler_address_with_a_timeout(tmp_path):
             store=tmp_path / "a.sqlite",
             executor="dask",
             dask_address=cluster.scheduler_address,
-            timeout=4,
+            # the sleeper needs 120 s; the 3-iteration trial (a child interpreter that loads the compiled
+            # engine) takes 1-5 s, more on a loaded machine: 20 s separates the two with a wide margin
+            timeout=20,
             progress=False,
         )
-    assert time.monotonic() - tic < 60
+    assert time.monotonic() - tic < 110
     assert s.counts == {"ok": 1, "failed": 0, "timeout": 1, "skipped": 0}
     rows = {r["method_name"]: r for r in load_results(tmp_path / "a.sqlite")}
     assert rows["studies-test-dask-sleeps"]["status"] == "timeout"
-    assert "4 s" in rows["studies-test-dask-sleeps"]["error"]
+    assert "20 s" in rows["studies-test-dask-sleeps"]["error"]
     # the trial that ran in a child interpreter of a Dask worker has the serial run's numbers
     run_study(
         dict(study, methods=["lawonn2014[iterations=3]"]),

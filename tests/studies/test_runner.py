@@ -190,8 +190,9 @@ def test_failures_and_timeouts_are_recorded_and_the_study_goes_on(tmp_path):
         ],
     )
     tic = time.monotonic()
-    s = run_study(d, store=path, executor="serial", timeout=1.5, progress=False)
-    assert time.monotonic() - tic < 30
+    # 6 s: far below the sleeper's 60 s, far above a 3-iteration run in a fresh worker on a loaded machine
+    s = run_study(d, store=path, executor="serial", timeout=6, progress=False)
+    assert time.monotonic() - tic < 60
     assert s.counts == {"ok": 1, "failed": 1, "timeout": 1, "skipped": 1}
     assert not s.complete and s.remaining == 2
     rows = {r["method_name"]: r for r in load_results(path)}
@@ -199,7 +200,7 @@ def test_failures_and_timeouts_are_recorded_and_the_study_goes_on(tmp_path):
     assert "RuntimeError: deliberate failure" in rows["studies-test-raises"]["error"]
     assert rows["studies-test-raises"]["error"].startswith("method:")
     assert rows["studies-test-sleeps"]["status"] == "timeout"
-    assert "1.5 s" in rows["studies-test-sleeps"]["error"]
+    assert "6 s" in rows["studies-test-sleeps"]["error"]
     assert rows["studies-test-skips"]["status"] == "skipped"
     assert rows["studies-test-skips"]["error"] == "this entry handles no problem"
     assert rows["lawonn2014"]["status"] == "ok" and rows["lawonn2014"]["K"] is not None
@@ -209,8 +210,8 @@ def test_failures_and_timeouts_are_recorded_and_the_study_goes_on(tmp_path):
 
     # a resume leaves them alone; rerun_failed runs the failed and timed-out trials again, replacing
     # their rows
-    assert run_study(d, store=path, executor="serial", timeout=1.5, progress=False).ran == 0
-    again = run_study(d, store=path, executor="serial", timeout=1.5, progress=False, rerun_failed=True)
+    assert run_study(d, store=path, executor="serial", timeout=6, progress=False).ran == 0
+    again = run_study(d, store=path, executor="serial", timeout=6, progress=False, rerun_failed=True)
     assert again.ran == 2 and again.counts == {"ok": 0, "failed": 1, "timeout": 1, "skipped": 0}
     attempts = {r["method_name"]: r["attempts"] for r in load_results(path)}
     assert attempts == {
