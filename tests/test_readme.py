@@ -116,9 +116,19 @@ def _strip_comment(line):
     return "".join(out).strip()
 
 
+def _continues(code):
+    """Whether a python block continues the previous one: it does not start with an import."""
+    first = next((ln for ln in code.splitlines() if ln.strip() and not ln.lstrip().startswith("#")), "")
+    return not first.startswith(("import ", "from "))
+
+
 def _steps():
-    """README steps in order: ('bash', line, command) for each command, ('python', line, code) per block."""
-    steps = []
+    """README steps in order: ('bash', line, command) for each command, ('python', line, code) per block.
+
+    A python block that does not start with an import continues the previous python block (it uses its
+    names, as a reader typing them into one session would), so it runs after that block's code.
+    """
+    steps, session = [], ""
     for kind, start, text in _blocks():
         if kind == "bash":
             for k, line in enumerate(text.splitlines()):
@@ -126,13 +136,19 @@ def _steps():
                 if cmd:
                     steps.append(("bash", start + k, cmd))
         elif kind == "python":
-            steps.append(("python", start, text))
+            session = (session + "\n\n" + text) if session and _continues(text) else text
+            steps.append(("python", start, session))
         else:
             raise AssertionError(f"README.md line {start}: code block of unknown kind {kind!r}")
     return steps
 
 
 STEPS = _steps()
+
+
+def _label(kind, line, text):
+    """A short test id: the command, or the first line of the python block."""
+    return (text if kind == "bash" else README.read_text(encoding="utf-8").splitlines()[line - 1])[:40]
 
 
 def _needed_meshes(text, workdir=None):
@@ -239,7 +255,7 @@ def _run(cmd, cwd, what):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    "kind,line,text", STEPS, ids=[f"L{line}:{text.splitlines()[0][:40]}" for kind, line, text in STEPS]
+    "kind,line,text", STEPS, ids=[f"L{line}:{_label(kind, line, text)}" for kind, line, text in STEPS]
 )
 def test_readme_step(kind, line, text, workdir):
     if kind == "python":
@@ -270,6 +286,7 @@ def test_readme_parsing():
     assert _strip_comment("echo '# not a comment' # a comment") == "echo '# not a comment'"
     assert _needed_meshes("meshlines gallery ../shared/meshes/cow.off x.json") == ["cow.off"]
     assert _needed_meshes("mycow.off") == []
+    assert _continues("geo = solver.smooth(curve)") and not _continues("# x\nfrom meshlines import Mesh")
     assert {"cow.off", "fandisk.off"} <= set(_needed_meshes("meshlines study run geodesic --workers 2"))
     assert _needed_meshes("meshlines study run table1-demo --workers 2") == []
 
