@@ -56,8 +56,10 @@ from __future__ import annotations
 
 import json
 import numbers
+import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Sequence
 
 import numpy as np
 from scipy.sparse import coo_matrix
@@ -132,12 +134,12 @@ class Polyline:
     label: str
 
     @property
-    def length(self):
+    def length(self) -> float:
         P = np.vstack([self.positions, self.positions[:1]]) if self.closed else self.positions
         return float(np.linalg.norm(np.diff(P, axis=0), axis=1).sum())
 
     @property
-    def integral(self):
+    def integral(self) -> float:
         """``∫ σ ds`` by the trapezoidal rule along the chain."""
         P, s = self.positions, self.strength
         if self.closed:
@@ -149,7 +151,7 @@ class Polyline:
 # scale
 
 
-def length_scale(mesh, scale="bbox"):
+def length_scale(mesh: Mesh, scale: Any = "bbox") -> float:
     """The length ``L`` that makes a method's thresholds scale-invariant (see the module docstring).
 
     Parameters
@@ -202,7 +204,7 @@ def length_scale(mesh, scale="bbox"):
     return fs
 
 
-def bounding_sphere(points):
+def bounding_sphere(points: Any) -> tuple[np.ndarray, float]:
     """The smallest sphere enclosing ``points``: ``(centre (3,), radius)``.
 
     Welzl's randomised algorithm (move-to-front, a fixed seed, so the result is deterministic) on the vertices
@@ -264,7 +266,7 @@ def bounding_sphere(points):
     return np.asarray(c, dtype=np.float64), float(r)
 
 
-def rtsc_feature_size(mesh):
+def rtsc_feature_size(mesh: Mesh) -> float:
     """rtsc 1.6's feature size of ``mesh`` (``rtsc.cc: compute_feature_size``), reproduced rule by rule.
 
     * 500 sample vertices (all ``n`` if fewer), drawn with rtsc's generator: the 32-bit linear congruential
@@ -311,7 +313,7 @@ def rtsc_feature_size(mesh):
     return fs
 
 
-def near_boundary(mesh, rings):
+def near_boundary(mesh: Mesh, rings: int) -> np.ndarray:
     """(n,) bool: vertices within ``rings`` edge hops of a boundary vertex (``rings=0``: boundary vertices).
 
     Third-order quantities (curvature derivatives) are unreliable there: boundary vertices have one-sided
@@ -389,8 +391,19 @@ class LineSet:
     """
 
     def __init__(
-        self, *, faces, verts, bary, positions, strength, types, type_names, n_vertices, n_faces, meta=None
-    ):
+        self,
+        *,
+        faces: Any,
+        verts: Any,
+        bary: Any,
+        positions: Any,
+        strength: Any,
+        types: Any,
+        type_names: Sequence[str],
+        n_vertices: int,
+        n_faces: int,
+        meta: dict[str, Any] | None = None,
+    ) -> None:
         faces = np.asarray(faces, dtype=np.int64).reshape(-1)
         k = faces.size
         verts = np.asarray(verts, dtype=np.int64).reshape(k, 3)
@@ -426,7 +439,17 @@ class LineSet:
 
     # ----------------------------------------------------------------------------------------------------
     @classmethod
-    def from_mesh(cls, mesh, faces, bary, *, strength=None, types=None, type_names=("line",), meta=None):
+    def from_mesh(
+        cls,
+        mesh: Mesh,
+        faces: Any,
+        bary: Any,
+        *,
+        strength: Any = None,
+        types: Any = None,
+        type_names: Sequence[str] = ("line",),
+        meta: dict[str, Any] | None = None,
+    ) -> LineSet:
         """Build a set on ``mesh`` from face ids (k,) and barycentric end points (k, 2, 3).
 
         Positions are computed from the mesh.
@@ -455,14 +478,16 @@ class LineSet:
         )
 
     @classmethod
-    def empty(cls, mesh, type_names=("line",), meta=None):
+    def empty(
+        cls, mesh: Mesh, type_names: Sequence[str] = ("line",), meta: dict[str, Any] | None = None
+    ) -> LineSet:
         """A set without segments on ``mesh``."""
         return cls.from_mesh(
             mesh, np.zeros(0, dtype=np.int64), np.zeros((0, 2, 3)), type_names=type_names, meta=meta
         )
 
     @classmethod
-    def concatenate(cls, sets, meta=None):
+    def concatenate(cls, sets: Sequence[LineSet], meta: dict[str, Any] | None = None) -> LineSet:
         """Join sets extracted on the same mesh; type labels are merged by name (first appearance order)."""
         sets = list(sets)
         if not sets:
@@ -493,7 +518,7 @@ class LineSet:
         return int(self.faces.size)
 
     @property
-    def n_segments(self):
+    def n_segments(self) -> int:
         return len(self)
 
     def __repr__(self):
@@ -501,19 +526,19 @@ class LineSet:
         return f"LineSet(n_segments={len(self)}, n_polylines={self.n_polylines}, types={counts})"
 
     @property
-    def labels(self):
+    def labels(self) -> np.ndarray:
         """(k,) array of the segments' type labels."""
         return np.asarray(self.type_names, dtype=object)[self.types]
 
     @property
-    def segment_lengths(self):
+    def segment_lengths(self) -> np.ndarray:
         return np.linalg.norm(self.positions[:, 1] - self.positions[:, 0], axis=1)
 
     @property
-    def total_length(self):
+    def total_length(self) -> float:
         return float(self.segment_lengths.sum())
 
-    def subset(self, keep):
+    def subset(self, keep: Any) -> LineSet:
         """A new set with the segments selected by a boolean mask or index array (same type labels)."""
         keep = np.asarray(keep)
         idx = np.flatnonzero(keep) if keep.dtype == bool else keep.astype(np.int64)
@@ -530,7 +555,7 @@ class LineSet:
             meta=self.meta,
         )
 
-    def select(self, label):
+    def select(self, label: str | Sequence[str]) -> LineSet:
         """The segments of one line type (by label)."""
         if label not in self.type_names:
             raise ValueError(f"label: unknown line type {label!r}; this set has {list(self.type_names)}")
@@ -549,7 +574,7 @@ class LineSet:
             return SurfacePoint.edge(vs[a], vs[b], float(w[b]) / float(w[a] + w[b]))
         return SurfacePoint.face_point(self.faces[i], vs, w / w.sum())
 
-    def segment(self, i):
+    def segment(self, i: int) -> Segment:
         """Segment ``i`` as a :class:`Segment` of surface points."""
         i = int(i)
         if not -len(self) <= i < len(self):
@@ -563,11 +588,11 @@ class LineSet:
             self.type_names[self.types[i]],
         )
 
-    def surface_points(self):
+    def surface_points(self) -> list[tuple[SurfacePoint, SurfacePoint]]:
         """All segments as ``(SurfacePoint, SurfacePoint)`` pairs (a Python loop; for export and checks)."""
         return [(self._point(i, 0), self._point(i, 1)) for i in range(len(self))]
 
-    def validate(self, mesh, *, atol=1e-9):
+    def validate(self, mesh: Mesh, *, atol: float = 1e-9) -> None:
         """Raise :class:`LineSetError` unless every end point is a valid surface point of ``mesh``.
 
         Checks sizes, ``verts == F[faces]``, barycentrics, and that stored positions match the mesh (relative
@@ -593,7 +618,7 @@ class LineSet:
 
     # ----------------------------------------------------------------------------------------------------
     # chaining
-    def node_keys(self):
+    def node_keys(self) -> np.ndarray:
         """(k, 2) int64 identity of each end point, combined with the line type.
 
         Vertices are identified by their id and points on a mesh edge by the edge, even if their positions
@@ -619,8 +644,17 @@ class LineSet:
         rows[..., 3] = np.where(inner, self.bary[..., 0], 0.0)
         rows[..., 4] = np.where(inner, self.bary[..., 1], 0.0)
         rows[..., 5] = self.types[:, None]
-        _, inv = np.unique(rows.reshape(-1, 6), axis=0, return_inverse=True)
-        return inv.reshape(k, 2).astype(np.int64)
+        # dense ranks of the rows in lexicographic order, as np.unique(axis=0) would give them, by one lexsort
+        # (unique over rows sorts them as records, several times slower on large sets)
+        R = rows.reshape(-1, 6)
+        order = np.lexsort(R.T[::-1])
+        S = R[order]
+        new = np.empty(len(S), dtype=bool)
+        new[0] = True
+        np.any(S[1:] != S[:-1], axis=1, out=new[1:])
+        inv = np.empty(len(S), dtype=np.int64)
+        inv[order] = np.cumsum(new) - 1
+        return inv.reshape(k, 2)
 
     def _chain(self):
         if self._chains is not None:
@@ -652,21 +686,21 @@ class LineSet:
         return self._chains
 
     @property
-    def polyline_ids(self):
+    def polyline_ids(self) -> np.ndarray:
         """(k,) index of the polyline each segment belongs to (0 .. n_polylines − 1)."""
         return self._chain()[0]
 
     @property
-    def n_polylines(self):
+    def n_polylines(self) -> int:
         return self._chain()[1]
 
-    def line_integrals(self):
+    def line_integrals(self) -> np.ndarray:
         """(n_polylines,) ``S = Σ |P_a − P_b| (σ_a + σ_b)/2`` per polyline (spec §3.6)."""
         ids, n, _ = self._chain()
         w = self.segment_lengths * 0.5 * self.strength.sum(axis=1)
         return np.bincount(ids, weights=w, minlength=n)
 
-    def filter_integral(self, threshold):
+    def filter_integral(self, threshold: float) -> LineSet:
         """Keep the polylines with ``∫ σ ds ≥ threshold`` (whole lines are kept or dropped)."""
         t = float(threshold)
         if not np.isfinite(t):
@@ -676,14 +710,14 @@ class LineSet:
         keep = self.line_integrals()[self.polyline_ids] >= t
         return self.subset(keep)
 
-    def filter_strength(self, threshold):
+    def filter_strength(self, threshold: float) -> LineSet:
         """Drop segments whose strength is below ``threshold`` at both end points (spec §4.3, rtsc)."""
         return self.subset(self.strength.max(axis=1) >= float(threshold))
 
-    def polylines(self):
+    def polylines(self) -> list[Polyline]:
         """The chained polylines as a list of :class:`Polyline`, in order of their first segment."""
         ids, n, nodes = self._chain()
-        out = []
+        out: list[Polyline] = []
         if not n:
             return out
         order = np.argsort(ids, kind="stable")
@@ -737,7 +771,7 @@ class LineSet:
 
     # ----------------------------------------------------------------------------------------------------
     # export / import
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         return {
             "format": _FORMAT,
             "n_vertices": self.n_vertices,
@@ -752,7 +786,7 @@ class LineSet:
             "types": self.types.tolist(),
         }
 
-    def to_json(self, path=None):
+    def to_json(self, path: str | os.PathLike[str] | None = None) -> str:
         """Serialise as JSON (exact: floats are written with ``repr``); write to ``path`` if given.
 
         Returns the JSON text.
@@ -765,9 +799,9 @@ class LineSet:
         return text
 
     @classmethod
-    def from_json(cls, source, mesh=None):
+    def from_json(cls, source: str | os.PathLike[str], mesh: Mesh | None = None) -> LineSet:
         """Read a set written by :meth:`to_json` (a path or JSON text); validate against ``mesh`` if given."""
-        text = source
+        text: Any = source
         if isinstance(source, Path) or (isinstance(source, str) and not source.lstrip().startswith("{")):
             try:
                 text = Path(source).read_text()
@@ -814,13 +848,13 @@ class LineSet:
             off += len(p.positions)
         return polys, P, S, conn
 
-    def to_pyvista(self):
+    def to_pyvista(self) -> Any:
         """This line set as a pyvista ``PolyData`` of segments (see :func:`meshlines.interop.lines_to_pyvista`)."""
         from .interop import lines_to_pyvista
 
         return lines_to_pyvista(self)
 
-    def to_vtk(self, path):
+    def to_vtk(self, path: str | os.PathLike[str]) -> None:
         """Write the polylines as legacy ASCII VTK POLYDATA (no VTK installation needed).
 
         Points carry ``strength`` (POINT_DATA), lines carry ``type`` (index into ``type_names``, listed in the
@@ -846,7 +880,7 @@ class LineSet:
             out += [repr(float(s)) for s in S]
         Path(path).write_text("\n".join(out) + "\n")
 
-    def to_obj(self, path):
+    def to_obj(self, path: str | os.PathLike[str]) -> None:
         """Write the polylines as Wavefront OBJ ``v`` and ``l`` records (1-based), one ``g <type>`` group per
         line type. Closed polylines repeat their first vertex index."""
         polys, P, _, conn = self._polyline_export()
@@ -1163,7 +1197,16 @@ def _dedupe_edge_segments(ls):
     return ls if keep.all() else ls.subset(keep)
 
 
-def zero_crossings(mesh, values, *, faces=None, strength=None, gate=None, label="line", meta=None):
+def zero_crossings(
+    mesh: Mesh,
+    values: Any,
+    *,
+    faces: Any = None,
+    strength: Any = None,
+    gate: Any = None,
+    label: str = "line",
+    meta: dict[str, Any] | None = None,
+) -> LineSet:
     """Zero set of a scalar field, one segment per face (spec §3.6, scalar and gated zero sets).
 
     Parameters
@@ -1455,7 +1498,15 @@ def hermite_crossings(mesh, faces, bary, values, gradients):
     return B
 
 
-def mesh_edge_lines(mesh, edges, *, strength=None, faces=None, label="line", meta=None):
+def mesh_edge_lines(
+    mesh: Mesh,
+    edges: Any,
+    *,
+    strength: Any = None,
+    faces: Any = None,
+    label: str = "line",
+    meta: dict[str, Any] | None = None,
+) -> LineSet:
     """Whole mesh edges as segments (crease lines, mesh-edge contours).
 
     Parameters
