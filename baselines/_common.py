@@ -81,6 +81,39 @@ def _hausdorff(initial, curve, tol):
     return float(hausdorff_distance(initial, curve, tol=tol))
 
 
+#: a result point turning by more than this (|κ|, radians) is a spike of the mapping, not of the curve
+SPIKE_TURN = 0.9 * np.pi
+
+
+def _cut_spikes(mesh, chain, closed):
+    """Remove points with |κ| > :data:`SPIKE_TURN` whose two neighbours share a triangle (the tip of a
+    needle-thin spike left by mapping a smooth curve back onto the mesh: the cut stays within that triangle
+    and shortens the curve), repeatedly; returns the chain and the number of points removed."""
+    from meshlines.geometry import geodesic_curvature
+    from meshlines.surface_curve import point_faces
+
+    pts = list(chain)
+    removed = 0
+    changed = True
+    while changed and len(pts) >= (4 if closed else 3):
+        changed = False
+        n = len(pts)
+        for i in range(n) if closed else range(1, n - 1):
+            a, p, b = pts[i - 1], pts[i], pts[(i + 1) % n]
+            if a == b or not point_faces(mesh, a) & point_faces(mesh, b):
+                continue
+            try:
+                k = abs(geodesic_curvature(mesh, a, p, b))
+            except (ValueError, ZeroDivisionError):  # pragma: no cover - a degenerate corner
+                continue
+            if k > SPIKE_TURN:
+                del pts[i]
+                removed += 1
+                changed = True
+                break
+    return pts, removed
+
+
 def finish(mesh, initial, chain, *, params, info, seconds, closed, tol=None, distance=None):
     """Clean ``chain``, put back the exact end points of an open curve, validate, and build the result.
 
@@ -100,6 +133,8 @@ def finish(mesh, initial, chain, *, params, info, seconds, closed, tol=None, dis
     if len(chain) >= 2:
         chain, rep = clean_hairpins(mesh, chain, closed=closed)
         cleanup = rep.as_dict()
+        chain, n_spikes = _cut_spikes(mesh, chain, closed)
+        cleanup["n_spikes"] = n_spikes
     else:
         cleanup = None
     if closed and len(chain) < 3:

@@ -68,6 +68,7 @@ __all__ = ["BSplineLSCMFitter", "fit_bspline_lscm", "BSplineLSCM"]
 
 PARAMETERIZATIONS = ("chord", "centripetal", "uniform")
 MATCH_KNOBS = ("scale", "beta")
+MATCH_MEASURES = ("hausdorff", "mean")
 UV_MAPS = ("auto", "lscm", "slim")
 
 # 3-point Gauss–Legendre nodes and weights on [0, 1]
@@ -495,6 +496,7 @@ class BSplineLSCMFitter:
         match_knob="scale",
         match_rtol=0.01,
         match_maxeval=60,
+        match_measure="hausdorff",
         uv_map="auto",
     ):
         """Fit a regularised cubic B-spline to ``curve`` in the LSCM domain and map it back.
@@ -519,6 +521,9 @@ class BSplineLSCMFitter:
             Relative tolerance of matched mode.
         match_maxeval : int >= 5
             Budget of fits in matched mode per number of control points tried.
+        match_measure : {"hausdorff", "mean"}
+            The distance matched: the Hausdorff distance (the paper's) or the mean distance
+            (:func:`meshlines.metrics.mean_distance`, which one excursion does not dominate).
         uv_map : {"auto", "lscm", "slim"}
             The parameterisation: ``"lscm"`` as in the paper; ``"slim"`` a flip-free map (Tutte's embedding
             refined by SLIM); ``"auto"`` (default) LSCM unless it flips triangles of the patch, then SLIM.
@@ -543,6 +548,7 @@ class BSplineLSCMFitter:
         match_rtol = check_in_range(match_rtol, 0.0, 0.5, name="match_rtol", lo_open=True)
         match_maxeval = check_int(match_maxeval, name="match_maxeval", minimum=5)
         uv_map = check_choice(uv_map, UV_MAPS, name="uv_map")
+        match_measure = check_choice(match_measure, MATCH_MEASURES, name="match_measure")
         if match_distance is not None:
             match_distance = check_weight(match_distance, name="match_distance", positive=True)
             if match_knob == "scale" and a == 0 and b == 0:
@@ -567,6 +573,7 @@ class BSplineLSCMFitter:
             match_knob=match_knob,
             match_rtol=match_rtol,
             match_maxeval=match_maxeval,
+            match_measure=match_measure,
             uv_map=uv_map,
         )
 
@@ -652,7 +659,8 @@ class BSplineLSCMFitter:
                     res = finish(
                         mesh, initial, chain, params=params, info={}, seconds=0.0, closed=closed, tol=tol
                     )
-                    d = ref.hausdorff(_Samples(res.curve.polyline(), tol))
+                    other = _Samples(res.curve.polyline(), tol)
+                    d = ref.hausdorff(other) if match_measure == "hausdorff" else ref.mean(other)
                     memo[(mm, x)] = (d, chain, extra)
                 return memo[(mm, x)][0]
 
@@ -688,7 +696,13 @@ class BSplineLSCMFitter:
         best_m, best = best_key
         _, chain, extra = memo[best_key]
         final = finish(mesh, initial, chain, params=params, info={}, seconds=0.0, closed=closed, tol=tol)
-        d = final.info["distance"]  # the exact sampled Hausdorff distance of the metric
+        if match_measure == "hausdorff":
+            d = final.info["distance"]  # the exact sampled Hausdorff distance of the metric
+        else:
+            from meshlines.metrics import mean_distance
+
+            d = float(mean_distance(initial, final.curve, tol=tol))
+            info["mean_distance"] = d
         wa, wb = weights(best)
         rel = abs(d / match_distance - 1.0)
         matched = bool(rel <= match_rtol)
@@ -706,6 +720,7 @@ class BSplineLSCMFitter:
             match_status = f"not matched: {why}; the closest fit (relative error {rel:.3g}) is returned"
         info.update(
             target=match_distance,
+            match_measure=match_measure,
             scale=10.0**best,
             iterations=len(memo),
             match_stages=stages,
@@ -728,7 +743,8 @@ class BSplineLSCMFitter:
             seconds=time.perf_counter() - tic,
             closed=closed,
             tol=tol,
-            distance=d,  # the same chain and tol as in dist(best): the same Hausdorff distance
+            # the same chain and tol as the measure above: the same Hausdorff distance
+            distance=d if match_measure == "hausdorff" else None,
         )
 
     # ------------------------------------------------------------------------------------------------
@@ -847,6 +863,11 @@ class _Samples:
         X = P[idx] + (k / n[idx])[:, None] * seg[idx]
         self.X = np.vstack([X, P[-1:]])
         self.tree = cKDTree(self.X)
+
+    def mean(self, other):
+        d1, _ = other.tree.query(self.X, k=1)
+        d2, _ = self.tree.query(other.X, k=1)
+        return float(0.5 * (d1.mean() + d2.mean()))
 
     def hausdorff(self, other):
         d1, _ = other.tree.query(self.X, k=1)
@@ -1050,6 +1071,7 @@ class BSplineLSCM(_SolverEntry):
         match_knob="scale",
         match_rtol=0.01,
         match_maxeval=60,
+        match_measure="hausdorff",
         uv_map="auto",
     )
     requirements = ("igl", "nlopt")

@@ -12,7 +12,9 @@ its defaults and check
   edge lengths; the result is a validated :class:`~meshlines.SurfaceCurve`, so consecutive points share a
   triangle);
 * **hairpins**: no zero-width hairpin (:func:`meshlines.curve_cleanup.find_hairpins`), no segment shorter than
-  1e-8 mean edge lengths, and no point with |κ| > 0.9π (:func:`~meshlines.curve_cleanup.sharp_points`);
+  1e-8 mean edge lengths, and no more points with |κ| > 0.9π (:func:`~meshlines.curve_cleanup.sharp_points`)
+  than the input has (a pruned Dijkstra spur leaves a real corner of up to 0.95π that a weakly regularised
+  fit may keep);
 * **self-intersections**: 0 where the input had none (pairs of touching segments,
   :func:`~meshlines.metrics.count_self_intersections`), and never more than the input's;
 * **K/K0 <= 1** for the smoothing baselines (and the edge-flip geodesic), K0 of the curve given.
@@ -105,9 +107,10 @@ def run(meshes, seeds, variants, k=4):
                         continue
                 si0 = count_self_intersections(c0)
                 hp0 = len(find_hairpins(c0))
+                sharp0 = len(sharp_points(c0))
                 for name, entry in entries.items():
                     rec = {"mesh": path.name, "seed": seed, "input": variant, "baseline": name}
-                    rec.update(n0=len(c0), si0=si0, hp0=hp0)
+                    rec.update(n0=len(c0), si0=si0, hp0=hp0, sharp0=sharp0)
                     tic = time.perf_counter()
                     try:
                         res = entry.run(mesh, c0)
@@ -130,8 +133,10 @@ def run(meshes, seeds, variants, k=4):
                     bad = []
                     if rec["off"] > 1e-9:
                         bad.append("off surface")
-                    if rec["hp"] or rec["short"] or rec["sharp"]:
-                        bad.append("hairpin/short/sharp")
+                    if rec["hp"] or rec["short"]:
+                        bad.append("hairpin/short segment")
+                    if rec["sharp"] > sharp0:
+                        bad.append("new |κ| > 0.9π")
                     if rec["si"] > si0 or (si0 == 0 and rec["si"] > 0):
                         bad.append("new self-intersections")
                     if not rec["ratio"] <= 1.0 + 1e-12:
@@ -150,7 +155,8 @@ def _line(r):
         head = f"| {r['mesh']} | {r.get('seed', '')} | {r.get('input', '')} | {r.get('baseline', '')}"
         return f"{head} | refused: {r['refused']} |"
     return (
-        f"| {r['mesh']} | {r['seed']} | {r['input']} | {r['baseline']} | {r['n0']} | {r['hp0']} | {r['si0']} | "
+        f"| {r['mesh']} | {r['seed']} | {r['input']} | {r['baseline']} | {r['n0']} | {r['hp0']} | {r['sharp0']} | "
+        f"{r['si0']} | "
         f"{r['off']:.1e} | {r['hp']} | {r['short']} | {r['sharp']} | {r['si']} | {r['ratio']:.3f} | "
         f"{r['status']}{(': ' + r['reason']) if r['reason'] else ''} | {r['bad'] or 'ok'} |"
     )
@@ -178,10 +184,10 @@ def main(argv=None):
     tic = time.perf_counter()
     rows, failures = run(files, seeds, variants)
     print(
-        "| mesh | seed | input | baseline | points | hairpins in | self-int. in | off surface (h) | hairpins | "
-        "short seg. | |κ|>0.9π | self-int. | K/K0 | status | check |"
+        "| mesh | seed | input | baseline | points | hairpins in | |κ|>0.9π in | self-int. in | off surface (h) | "
+        "hairpins | short seg. | |κ|>0.9π | self-int. | K/K0 | status | check |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(_line(r))
     n_runs = sum(1 for r in rows if "refused" not in r)

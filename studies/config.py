@@ -366,15 +366,15 @@ class Study:
         desc = d.get("description", "")
         if not isinstance(desc, str):
             raise _err(where, f"description: expected a string, got {desc!r}")
+        imports = _check_str_list(d.get("imports", []), f"{where}: imports")
+        for mod in imports:
+            importlib.import_module(mod)  # registers the module's methods, datasets and metrics here as well
         metrics = check_metric_names(d.get("metrics", available_metrics()))
         timeout = d.get("timeout")
         if timeout is not None and (
             isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not timeout > 0
         ):
             raise _err(where, f"timeout: expected a positive number of seconds, got {timeout!r}")
-        imports = _check_str_list(d.get("imports", []), f"{where}: imports")
-        for mod in imports:
-            importlib.import_module(mod)  # registers the module's methods and datasets here as well
         check_plan_size(d, where)  # counted before any grid is expanded
 
         def dataset(entry, w):

@@ -29,6 +29,10 @@ Factories of the paper's figures (``curve_smoothing.md`` §1.3 and §3.4; used b
     by farthest-point sampling from a seeded vertex (Fig. 21).
 ``anatomical_loop``
     A bone or vessel phantom, or a shared anatomical mesh, with an aneurysm-neck style closed curve (Fig. 22).
+``fps_curve``
+    A shared real mesh with the curve a user gets from farthest-point picks (the logic of
+    ``../shared/tools/fps_picks.py``, seeded by ``fps_seed``) joined by
+    :func:`~meshlines.initial_curves.dijkstra_curve`.
 
 Register more with :func:`register_dataset`. Factories defined outside ``meshlines`` are imported by worker
 processes from their module (or file), so they work with every executor.
@@ -847,6 +851,83 @@ def anatomical_loop(
     return Problem(mesh, _vertex_curve(mesh, verts, closed=True), h=None, info=info)
 
 
+def fps_picks(mesh, k, seed):
+    """``k`` farthest-point picks as ``../shared/tools/fps_picks.py`` computes them: graph distance over the
+    mesh edges (Euclidean lengths), first pick ``numpy.random.default_rng(seed).integers(n_vertices)``, each
+    next pick the vertex farthest from all earlier ones."""
+    import scipy.sparse as sp
+    from scipy.sparse import csgraph
+
+    V, E = mesh.V, mesh.edges
+    w = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1)
+    G = sp.coo_matrix((w, (E[:, 0], E[:, 1])), shape=(len(V), len(V))).tocsr()
+    G = G + G.T
+    picks = [int(np.random.default_rng(seed).integers(len(V)))]
+    d = csgraph.dijkstra(G, indices=picks[0])
+    for _ in range(k - 1):
+        d[~np.isfinite(d)] = -1
+        picks.append(int(np.argmax(d)))
+        d = np.minimum(d, csgraph.dijkstra(G, indices=picks[-1]))
+    return picks
+
+
+def fps_curve(rng, *, mesh, fps_seed=0, k=4, hairpins="prune", closed=False, root=None, weld=None):
+    """A shared real mesh with a Dijkstra curve through ``k`` farthest-point picks (seed ``fps_seed``).
+
+    The picks follow ``../shared/tools/fps_picks.py`` exactly (see :func:`fps_picks`), so a trial reproduces
+    the curves the issues quote; ``rng`` is not used (the problem is fixed by ``fps_seed``).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Unused.
+    mesh : str
+        Catalogue name (``'cow'``, ``'fandisk'``, ``'jigsaw_femur'``, ``'aneurysm'`` …) or a file name.
+    fps_seed : int, optional
+    k : int, optional
+        Number of picks (>= 2, >= 3 when closed).
+    hairpins : {"prune", "keep"}, optional
+        Passed to :func:`~meshlines.initial_curves.dijkstra_curve` (retraced legs pruned or kept).
+    closed : bool, optional
+    root, weld
+        As for :func:`benchmark_curve`.
+
+    Returns
+    -------
+    Problem
+        ``info`` has ``file``, ``fps_seed`` and ``picks``.
+
+    Raises
+    ------
+    SkipTrial
+        When the folder or the file is absent.
+    """
+    import warnings
+
+    from meshlines import Mesh
+    from meshlines._validation import check_int
+    from meshlines.initial_curves import dijkstra_curve
+
+    k = check_int(k, name="k", minimum=3 if closed else 2)
+    fps_seed = check_int(fps_seed, name="fps_seed", minimum=0)
+    path = _real_mesh_path(mesh, root)
+    m = Mesh.from_file(path, weld=weld)
+    picks = fps_picks(m, k, fps_seed)
+    with warnings.catch_warnings():  # the pruning is recorded in info, not warned about per trial
+        warnings.simplefilter("ignore")
+        curve = dijkstra_curve(m, picks, closed=bool(closed), hairpins=hairpins)
+    info = {
+        "file": path.name,
+        "fps_seed": fps_seed,
+        "picks": [int(v) for v in picks],
+        "closed": bool(closed),
+        "hairpins": str(hairpins),
+        "n_curve_points": len(curve),
+    }
+    return Problem(m, curve, h=None, info=info)
+
+
 register_dataset("cubic_curve", cubic_curve)
 register_dataset("benchmark_curve", benchmark_curve)
 register_dataset("anatomical_loop", anatomical_loop)
+register_dataset("fps_curve", fps_curve)

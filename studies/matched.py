@@ -16,8 +16,13 @@ B-spline's :class:`~meshlines.baselines.BaselineResult`; its ``info`` also holds
 reference's configuration id), ``reference_distance``, ``reference_K``, ``reference_ratio`` and
 ``reference_seconds``, which the ``reference_hausdorff`` / ``reference_ratio`` metrics store.
 
-Studies use it with ``imports = ["meshlines.studies.matched"]`` (so every worker registers it) and methods
-such as ``"bspline_matched[t=0.5|0.1|0.0]"``.
+``bspline_matched_mean`` does the same at the reference's *mean* distance (:func:`meshlines.metrics.mean_distance`,
+sampling step mean edge length / 50): the Hausdorff distance of a Dijkstra curve is often set by one
+excursion, so matching it can leave the spline several times further away on average.
+
+Studies use it with ``imports = ["meshlines.studies.matched"]`` (so every worker registers it and the
+``mean_distance`` and ``reference_mean_distance`` metrics) and methods such as
+``"bspline_matched[t=0.5|0.1|0.0]"``.
 """
 
 from __future__ import annotations
@@ -30,7 +35,7 @@ from meshlines.registry import Entry, config_id, get, register
 
 from .datasets import SkipTrial
 
-__all__ = ["BSplineMatched"]
+__all__ = ["BSplineMatched", "BSplineMatchedMean"]
 
 
 class BSplineMatched(Entry):
@@ -50,6 +55,7 @@ class BSplineMatched(Entry):
     parameters = {"t": [0.5, 0.1, 0.0]}
     _REFERENCE_KEYS = ("t", "tau", "iterations", "rings")
     _SPLINE_KEYS = ("a", "b", "n_control", "match_knob", "match_rtol", "match_maxeval")
+    measure = "hausdorff"
     # the defaults are those of the two entries it combines, so they cannot drift apart
     defaults = {
         **{k: Lawonn2014.defaults[k] for k in _REFERENCE_KEYS},
@@ -71,7 +77,7 @@ class BSplineMatched(Entry):
     def run(self, mesh, curve, **params):
         from meshlines import SurfaceCurve
         from meshlines.initial_curves import dijkstra_curve
-        from meshlines.metrics import hausdorff_distance
+        from meshlines.metrics import hausdorff_distance, mean_distance
 
         p = self.check_params(params)
         if not isinstance(curve, SurfaceCurve):  # control vertices, like the other entries accept
@@ -83,14 +89,20 @@ class BSplineMatched(Entry):
         tic = time.perf_counter()
         ref = self._smoother.run(mesh, curve, **ref_params)
         ref_seconds = time.perf_counter() - tic
-        d = float(hausdorff_distance(curve, ref.curve, tol=mesh.mean_edge_length / 50.0))
+        tol = mesh.mean_edge_length / 50.0
+        d_h = float(hausdorff_distance(curve, ref.curve, tol=tol))
+        d_m = float(mean_distance(curve, ref.curve, tol=tol))
+        d = d_h if self.measure == "hausdorff" else d_m
         if not d > 0:
             raise SkipTrial(f"{ref_id} left the curve where it was (distance 0): nothing to match")
         spline_params = {k: p[k] for k in self._SPLINE_KEYS}
-        res = self._spline.run(mesh, curve, match_distance=d, **spline_params)
+        res = self._spline.run(mesh, curve, match_distance=d, match_measure=self.measure, **spline_params)
         res.info.update(
             reference=ref_id,
-            reference_distance=d,
+            reference_distance=d_h,
+            reference_mean_distance=d_m,
+            reference_reason=str(getattr(ref, "reason", "")),
+            reference_iterations=int(getattr(ref, "iterations", 0) or 0),
             reference_K=float(ref.K),
             reference_ratio=float(ref.ratio),
             reference_seconds=ref_seconds,
@@ -99,4 +111,39 @@ class BSplineMatched(Entry):
         return res
 
 
+class BSplineMatchedMean(BSplineMatched):
+    """Registry entry ``bspline_matched_mean``: ``bspline_lscm`` matched to the mean distance of a
+    ``lawonn2014`` run (see the module notes)."""
+
+    name = "bspline_matched_mean"
+    description = "bspline_lscm in matched mode at the mean distance of lawonn2014 on the same problem"
+    measure = "mean"
+
+
 register(BSplineMatched)
+register(BSplineMatchedMean)
+
+
+def _mean_distance_metric(problem, result):
+    """Symmetrised mean distance between the initial and the result curve, step mean edge length / 50."""
+    from meshlines.metrics import mean_distance
+
+    return float(mean_distance(problem.curve, result.curve, tol=problem.mesh.mean_edge_length / 50.0))
+
+
+def _register_metrics():
+    from .metrics_map import METRICS, _info, register_metric
+
+    if "mean_distance" not in METRICS:
+        register_metric("mean_distance", _mean_distance_metric)
+    if "reference_mean_distance" not in METRICS:
+        register_metric("reference_mean_distance", _info("reference_mean_distance"))
+    if "reference_iterations" not in METRICS:
+        register_metric("reference_iterations", _info("reference_iterations", int))
+    if "match_matched" not in METRICS:
+        register_metric("match_matched", _info("matched", lambda v: int(bool(v))))
+    if "result_status" not in METRICS:  # "status" is the trial's own column
+        register_metric("result_status", _info("status", str))
+
+
+_register_metrics()

@@ -22,7 +22,7 @@ from meshlines.baselines.bspline_lscm import (
 )
 from meshlines.geometry import geodesic_curvatures, total_geodesic_curvature
 from meshlines.initial_curves import dijkstra_curve
-from meshlines.metrics import hausdorff_distance
+from meshlines.metrics import hausdorff_distance, mean_distance
 from meshlines.testing import grid, height_field, icosphere, torus
 
 # ----------------------------------------------------------------------------------------------------
@@ -521,3 +521,12 @@ def test_refusals_name_the_cause():
     c = SurfaceCurve(sphere, [SurfacePoint.vertex(v) for v in spur], closed=True)
     msg = _refusal_reason(sphere, c, "mesh: no disk-topology patch (test)")
     assert "separates the surface but overlaps itself" in msg and "handle" not in msg
+
+
+def test_matched_mode_on_the_mean_distance():
+    mesh, c = height_field_curve()
+    res = BSplineLSCMFitter(mesh).fit(c, match_distance=0.03, match_measure="mean")
+    assert res.info["matched"] and res.info["match_measure"] == "mean"
+    d = mean_distance(c, res.curve, tol=1e-4)  # independent, finer quadrature
+    assert abs(d / 0.03 - 1) < 0.015 and res.info["mean_distance"] == pytest.approx(d, rel=1e-3)
+    assert res.info["distance"] > d  # the Hausdorff distance is larger: one point sets it

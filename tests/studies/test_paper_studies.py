@@ -18,7 +18,8 @@ PLANS = {
     "robustness": 10 * 5,  # 4 Fig. 19 + 6 Fig. 20 groups x 5 surfaces
     "benchmark-meshes": 4 * 4 * 2,  # (cow, fandisk) x (open, closed) x 4 t x n (text 20, caption 300)
     "anatomical": 6 * 2,  # 2 phantoms + 4 shared meshes x 2 t
-    "spline-comparison": 2 * 10 * 16,  # 2 curve families x 10 surfaces x 16 configurations
+    # height fields: 2 curve families x 10 surfaces x 22 configurations; real meshes: 4 meshes x 2 pick seeds x 16
+    "spline-comparison": 2 * 10 * 22 + 4 * 2 * 16,
     "gallery": 4 * 2,  # t x n
     "geodesic": 4 * 4 * 3,  # (cubic, subdivided cubic, cow, fandisk) x 4 surfaces/curves x 3 methods
 }
@@ -80,6 +81,7 @@ def test_the_plans_vary_what_the_figures_vary():
     assert names == {
         "lawonn2014",
         "bspline_matched",
+        "bspline_matched_mean",
         "bspline_lscm",
         "manifold_spline",
         "laplacian",
@@ -283,8 +285,8 @@ def tiny(name):
         }[name]
         d["datasets"] = [x for x in d["datasets"] if x["id"] in keep]
         if name == "gallery":  # the built-in gallery needs the shared aneurysm; the tiny one uses the phantom
-            d["datasets"] = [{"id": "phantom", "generator": "anatomical_loop",
-                              "params": {"surface": "vessel_phantom", "smooth_sigma": 1.0, "resolution": 64}}]  # fmt: skip
+            phantom = {"surface": "vessel_phantom", "smooth_sigma": 1.0, "resolution": 64}
+            d["datasets"] = [{"id": "phantom", "generator": "anatomical_loop", "params": phantom}]
         for x in d["datasets"]:
             if "resolution" in x["params"]:
                 x["params"]["resolution"] = 40
