@@ -201,13 +201,25 @@ def _add_gallery_arguments(p):
     _add_mesh_argument(p)
     p.add_argument("curve", metavar="CURVE.json", help="the initial surface curve")
     p.add_argument(
-        "--t", dest="ts", default="0.5,0.3,0.1,0", help="values of t (rows; default 0.5,0.3,0.1,0)"
+        "--t", dest="ts", default="0.5,0.3,0.1,0", help="values of t (columns; default 0.5,0.3,0.1,0)"
     )
-    p.add_argument("--n", dest="ns", default="20,75", help="iteration counts (columns; default 20,75)")
+    p.add_argument("--n", dest="ns", default="20,75", help="iteration counts (rows; default 20,75)")
     p.add_argument("--tau", type=float, default=0.1, help="tolerance tau (0.1)")
     p.add_argument("-k", "--rings", type=int, default=2, help="allowable region k-ring radius (2)")
     p.add_argument("--out", metavar="DIR", default="gallery", help="output folder (default gallery)")
     p.add_argument("--cell", metavar="W,H", default="400,300", help="pixels per cell (400,300)")
+    p.add_argument(
+        "--camera",
+        default="auto",
+        help="auto (fitted to the curves and their allowable region, default), mesh, or a named view "
+        "(+x -x +y -y +z -z iso front back top bottom left right)",
+    )
+    p.add_argument("--dpi", type=int, default=None, help="resolution of the grid image")
+    p.add_argument(
+        "--format", dest="formats", action="append", choices=("png", "svg", "pdf"), default=None,
+        help="also write the grid and vector drawings of each cell's curves in this format; repeatable",
+    )  # fmt: skip
+    p.add_argument("--transparent", action="store_true", help="transparent backgrounds")
 
 
 def _run_gallery(args):
@@ -231,7 +243,17 @@ def _run_gallery(args):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     caption = f"{Path(args.mesh).name}, {len(curve)}-point initial curve, tau={args.tau}, k={args.rings}"
-    g = gallery(mesh, grid, out / "gallery.png", caption=caption, cell_size=tuple(cell))
+    from .figures import figure_options
+
+    try:  # the same checks as the report's figure options
+        opts = figure_options(None, camera=args.camera, dpi=args.dpi, formats=tuple(args.formats or ("png",)))
+    except ValueError as e:
+        raise CLIError(str(e)) from None
+    g = gallery(
+        mesh, grid, out / "gallery.png", caption=caption, cell_size=tuple(cell), camera=opts.camera,
+        tau=args.tau, rings=args.rings, dpi=opts.dpi if args.dpi else None, formats=opts.formats,
+        transparent=args.transparent,
+    )  # fmt: skip
     (out / "gallery.json").write_text(dumps(rows, indent=2) + "\n")
     for r in rows:
         echo(f"t={r['t']:<5g} n={r['n']:<4d} K/K0 = {_fmt(r['ratio'])}  ({r['reason']})")
@@ -249,8 +271,10 @@ register_subcommand(
     _add_gallery_arguments,
     _run_gallery,
     description=(
-        "Smooth the initial curve for every (t, n) pair and write one image grid (rows t, columns n;\n"
-        "initial curve red, smoothed green) with an HTML page and the figures as JSON."
+        "Smooth the initial curve for every (t, n) pair and write one image grid (rows n, columns t, each\n"
+        "cell labelled with t, n, tau and K/K0; initial curve red, smoothed green; the camera fitted to the\n"
+        "curves and their allowable region) with an HTML page, the numbers as JSON and every cell's curves\n"
+        "(JSON and VTK)."
     ),
     epilog="example:\n  meshlines gallery cow.off curve.json --t 0.5,0.3,0.1,0 --n 20,75 --out gallery/",
 )

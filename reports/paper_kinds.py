@@ -1,30 +1,38 @@
 """Report kinds of the paper's experiments: what ``write_report(..., kind=...)`` adds for each built-in study.
 
-=====================  ==================================================================================
+=====================  ======================================================================================
 kind                   tables, figures and renders (renders need ``mesh_for_render="replay"``, the CLI's
                        default, and the ``render`` extra)
-=====================  ==================================================================================
+=====================  ======================================================================================
 ``convergence``        Fig. 18: final K'/K0 and distance per (mesh, τ, t, n); K/K0 and the distance to the
-                       initial curve per iteration in panels (mesh × τ); a t × column render grid as in
-                       the figure (original n = 20, subdivided n = 75 at τ = 10 % and 5 %; t = 0 at τ = 0)
-``robustness``         Figs. 19/20: per noise setting (group) K0, K', K'/K0, d with intervals; means by
-                       group; K/K0 per iteration; one render per group (its first surface)
-``benchmark-meshes``   Fig. 21: per dataset and t; K'/K0 and d (in mean edge lengths) against t; a dataset
-                       × t render grid
-``anatomical``         Fig. 22: as ``benchmark-meshes``, for the anatomical surfaces
+                       initial curve per iteration in panels (mesh × τ, labels at the line ends); ``fig18``:
+                       the paper's 12 panels (a)-(l) with mesh edges drawn, (l) also at the text's τ = 5 %
+``robustness``         Figs. 19/20: per noise setting K0, K', K'/K0, d with intervals; means by group;
+                       K/K0 per iteration; ``fig19`` (2 × 2 as the paper) and ``fig20`` ((a)-(c), noise on
+                       all vertices and with the curve fixed)
+``benchmark-meshes``   Fig. 21: per curve, n and t; K'/K0 and d against t; ``fig21`` (the caption's "until
+                       the desired curvature", n ≤ 300, with the cut panels), ``fig21-n20`` (the text's
+                       n = 20) and ``fig21-closeups`` (the same part of each curve at every t)
+``anatomical``         Fig. 22: as ``benchmark-meshes`` for the anatomical surfaces; ``fig22`` with a
+                       close-up at t = 0.1 and the paper panels it reproduces, substitutes and misses
 ``spline-comparison``  Fig. 23: K'/K0 vs. Hausdorff distance of every configuration per curve family
                        (Pareto plots); lawonn2014 against the B-spline matched to its distance, paired per
-                       surface; a render of initial (red), lawonn2014 (green) and matched spline (blue)
-``gallery``            the t × n grid of renders on one surface (``gallery.png`` + ``gallery.html``) and
-                       its table
+                       surface ("matched" only where |d/d* − 1| ≤ the fit's tolerance); ``fig23``: Init,
+                       Sm., Sp., All and three enlarged views
+``gallery``            the n × t grid of renders on one surface (``gallery.png`` + ``gallery.html``, each
+                       cell labelled with t, n, τ, K/K0) and its table; a finding says whether t orders it
 ``feature-lines``      line metrics by method, surface, resolution and noise; timing; a method × mesh
                        drawing gallery, hidden lines removed, PNG and SVG
                        (:mod:`meshlines.reports.lines_report`)
-=====================  ==================================================================================
+=====================  ======================================================================================
 
 Every kind also lists the trials that did not run (skipped with the reason, e.g. a missing shared mesh, or
-failed). Renders rebuild the stored datasets from their generator, parameters and seed, rerun the stored
-method configurations (the full parameters recorded with each trial) and check that K matches the store.
+failed), adds its findings to the report's first screen, and opens each figure with the paper panels it
+reproduces, substitutes (with what) and misses (:func:`paper_map`). Panel titles carry t, n, τ, δ, γ and the
+dataset seed (:func:`panel_title`); the renders follow the report's figure options
+(:class:`~meshlines.reports.figures.FigureOptions`) and write each figure's curves beside it. Renders
+rebuild the stored datasets from their generator, parameters and seed, rerun the stored method configurations
+(the full parameters recorded with each trial) and check that K matches the store.
 
 :func:`detect_kind` maps a study name to its kind (``meshlines report`` uses it when ``--kind auto``).
 """
@@ -186,15 +194,23 @@ def _summary(rows, by, metrics, *, fields, labels, confidence, title, extra=None
                 "label": labels.get(m, m),
                 "mean": f"{m}_mean",
                 "ci": (f"{m}_ci_low", f"{m}_ci_high"),
-                "digits": integer_digits(tab.rows, m, digits.get(m, 3)),
+                "digits": integer_digits(
+                    tab.rows,
+                    m,
+                    digits.get(m, 3),
+                    [to_float(get_field(r, (fields or {}).get(m, m), None)) for r in rows],
+                ),
             }
         )
-    if metrics:
+    single = bool(tab.rows) and all(rec.get(f"{metrics[0]}_n") == 1 for rec in tab.rows) if metrics else False
+    if metrics and not single:
         display.append({"label": "n", "key": f"{metrics[0]}_n"})
     tab.display = display
     tab.title = title
     tab.caption = (
-        f"Mean ± half-width of the {100 * confidence:g} % t-interval over the trials of each row "
+        "One trial per row (no interval)."
+        if single
+        else f"Mean ± half-width of the {100 * confidence:g} % t-interval over the trials of each row "
         "(no interval with one trial)."
     )
     return tab
@@ -1035,24 +1051,38 @@ def _benchmark(rows, ctx):
                 "cut along the curve' for the closed curves.",
             ),
         )  # fmt: skip
-    # close-ups: per curve at t = 0.1 (caption's n), around the initial curve's most jagged point
+    # close-ups: per curve, the same part (around the initial curve's most jagged point) at every t, so the
+    # t columns can be compared where the curves differ
+    if not ctx.figures.close_ups:
+        return
     picked, grid = [], {}
     for ds in datasets:
-        r = _pick(ok, ds, 0.1, n_cap)
-        if r is None:
-            continue
-        picked.append(r)
+        for t in ts:
+            r = _pick(ok, ds, t, n_cap)
+            if r is not None:
+                picked.append(r)
     res = replay(picked, ctx)
+    centres = {}
     for r in picked:
-        if _key(r) in res and ctx.figures.close_ups:
-            problem, result = res[_key(r)]
-            grid[(0, dataset_of(r))] = _close_up_panel(problem, result, r, "", dataset_of(r) + " close-up")
+        if _key(r) not in res:
+            continue
+        problem, result = res[_key(r)]
+        ds = dataset_of(r)
+        if ds not in centres:
+            curve = getattr(result, "initial", None) or result.curve
+            centres[ds] = _close_up_centres(curve, _curve_turning(curve), 1)[0]
+        grid[(ds, f"t = {to_float(_p(r, 't')):g}")] = _close_up_panel(
+            problem, result, r, "", "close-up", centre=centres[ds]
+        )
     if grid:
-        _render(ctx, "fig21-closeups", grid, picked,
-                "Fig. 21 close-ups: t = 0.1, the part of each curve around its most jagged initial point",
-                labels=False,
-                paper=paper_map("Fig. 21 close-ups", ["the paper's 'additional close-ups' (which parts it "
-                                "enlarged is not given: ours pick the most jagged part)"]))  # fmt: skip
+        _render(
+            ctx, "fig21-closeups", grid, picked,
+            f"Fig. 21 close-ups: per curve the same part (around its most jagged initial point) at every t, "
+            f"n ≤ {n_cap}; initial red, smoothed green",
+            labels=True,
+            paper=paper_map("Fig. 21 close-ups", ["the paper's 'additional close-ups' (which parts it enlarged "
+                            "is not given: ours show the most jagged part, the same part in every t column)"]),
+        )  # fmt: skip
 
 
 #: The paper's Fig. 22 panels and our substitutes: (a) bone t = 0.1, (b) aneurysm t = 0.1, (c) liver t = 0.5,
@@ -1127,6 +1157,9 @@ def _spline(rows, ctx):
     ok = [r for r in rows if is_ok(r)]
     if not ok:
         return
+    from .spline_findings import add_spline_findings
+
+    add_spline_findings(rows, ctx)  # the first finding: does Fig. 23's claim hold, in numbers
     datasets = _ordered(dataset_of(r) for r in ok)
     for ds in datasets:
         sub = [r for r in ok if dataset_of(r) == ds]

@@ -189,15 +189,19 @@ def _fmt_conf(confidence):
 # aggregate
 
 
-def integer_digits(recs, metric, default):
+def integer_digits(recs, metric, default, values=None):
     """Digits to print ``metric``'s means with: 0 when every mean of ``recs`` is a whole number (counts such
-    as points, iterations, self-intersections), 1 when they are means of whole numbers, else ``default``."""
+    as points, iterations, self-intersections), 1 when ``values`` (the raw trial values) are all whole
+    numbers (means of counts), else ``default``."""
     vals = [to_float(r.get(f"{metric}_mean")) for r in recs]
     vals = [v for v in vals if math.isfinite(v)]
     if not vals:
         return default
     if all(float(v).is_integer() for v in vals):
         return 0
+    raw = [v for v in (values or ()) if math.isfinite(v)]
+    if raw and all(float(v).is_integer() for v in raw):
+        return 1
     return default
 
 
@@ -281,7 +285,12 @@ def aggregate(rows, by, metrics, *, confidence=0.95, fields=None, status="ok"):
                 "label": f"{m} (mean ± {_fmt_conf(confidence)} CI)",
                 "mean": f"{m}_mean",
                 "ci": (f"{m}_ci_low", f"{m}_ci_high"),
-                "digits": integer_digits(out, m, 4),
+                "digits": integer_digits(
+                    out,
+                    m,
+                    4,
+                    [to_float(get_field(r, fields.get(m, m), None)) for g in groups.values() for r in g],
+                ),
             }
         )
         display.append({"label": f"n({m})", "key": f"{m}_n"})

@@ -75,9 +75,12 @@ def _tiny(name, **extra):
         keep = {
             "benchmark-meshes": ("cow-open",),
             "anatomical": ("vessel-phantom", "bone-phantom"),
-            "gallery": ("aneurysm-phantom",),
+            "gallery": ("aneurysm",),
         }[name]
         d["datasets"] = [x for x in d["datasets"] if x["id"] in keep]
+        if name == "gallery":  # the built-in gallery needs the shared aneurysm; the tiny one uses the phantom
+            phantom = {"surface": "vessel_phantom", "smooth_sigma": 1.0, "resolution": 64}
+            d["datasets"] = [{"id": "phantom", "generator": "anatomical_loop", "params": phantom}]
         for x in d["datasets"]:
             if "resolution" in x["params"]:
                 x["params"]["resolution"] = 40
@@ -162,10 +165,15 @@ def _check(res, study, seed, tables, figures, renders=()):
         assert f"study {study}" in cap and f"seed {seed}" in cap, cap
     for name, paths in res.tables.items():
         text = paths["csv"].read_text(encoding="utf-8")
+        side = paths["csv"].with_name(paths["csv"].name + "-metadata.json")
+        if side.is_file():  # the provenance of a plain CSV lives in its metadata sidecar
+            text += side.read_text(encoding="utf-8")
         assert f"study {study}" in text and f"seed {seed}" in text, name
     for name, p in res.figures.items():
         img = mpimg.imread(p)
         assert img[..., :3].std() > 0.02, f"figure {name} is blank"
+    if RENDERS:
+        _check_cells(res)
     for name in renders if RENDERS else ():
         # the panels at full resolution (the grid shows them smaller): the initial curve is red where the
         # smoothed one (green, drawn on top) has moved away from it
@@ -175,12 +183,66 @@ def _check(res, study, seed, tables, figures, renders=()):
         assert all(i[..., :3].std() > 0.02 for i in imgs), f"render {name}: a blank panel"
         assert sum(_near(i, RED) for i in imgs) > 20, f"render {name}: no red (initial) curve"
         if name == "fig23":  # columns: initial only, smoothed only, spline only, all three
+            index = json.loads((cells[0].parent / "index.json").read_text(encoding="utf-8"))
+            main = [mpimg.imread(cells[0].parent / e["file"]) for e in index if "enlarged" not in e["row"]]
+            assert len(main) == 4
             assert (
-                sum(_near(i, GREEN) > 30 for i in imgs) == 2 and sum(_near(i, BLUE) > 30 for i in imgs) == 2
+                sum(_near(i, GREEN) > 30 for i in main) == 2 and sum(_near(i, BLUE) > 30 for i in main) == 2
             )
         else:
             assert all(_near(i, GREEN) > 30 for i in imgs), f"render {name}: a panel without the green curve"
     return page
+
+
+#: What every panel title of a figure states (the gallery's cell labels: t, n, τ and K/K0).
+_TITLE_MUST = ("t = ", "n = ", "τ = ", "seed ")
+
+
+def _check_cells(res):
+    """Every cell file of every figure is distinct (no two panels are the same picture), and each panel's
+    title (``<figure>_cells/index.json``) carries its parameters."""
+    import hashlib
+
+    cells = []
+    for name, p in res.figures.items():
+        d = p.with_name(p.stem + "_cells")
+        if not d.is_dir():
+            continue
+        files = sorted(d.glob("*.png"))
+        cells += files
+        index = json.loads((d / "index.json").read_text(encoding="utf-8"))
+        assert sorted(e["file"] for e in index) == sorted(f.name for f in files), name
+        must = ("t = ", "n = ", "τ = ", "K/K0 = ") if name == "gallery" else _TITLE_MUST
+        for e in index:
+            assert all(m in e["title"] for m in must), (name, e)
+            if name.startswith("fig19") or name.startswith("fig20"):
+                assert all(m in e["title"] for m in ("δ = ", "γp = ", "γg = ")), (name, e)
+        # the curves of every panel are exported beside the figure
+        exported = p.with_name(p.stem + "_curves")
+        assert exported.is_dir() and any(exported.glob("*.json")) and any(exported.glob("*.vtk")), name
+    digests = {}
+    for c in cells:
+        digests.setdefault(hashlib.sha256(c.read_bytes()).hexdigest(), []).append(c.name)
+    same = [v for v in digests.values() if len(v) > 1]
+    assert not same, f"byte-identical cell files: {same}"
+
+
+def test_matched_label_only_within_the_match_tolerance():
+    from meshlines.reports.paper_kinds import is_matched, match_tolerance, spline_label
+
+    def row(rel, tol=0.01):
+        return {"match_rel_error": rel, "method_params": {"match_rtol": tol}}
+
+    assert is_matched(row(0.004)) and is_matched(row(-0.004)) and is_matched(row(0.01))  # |d/d* - 1| <= tol
+    assert not is_matched(row(0.0101)) and not is_matched(row(0.87)) and not is_matched(row(float("nan")))
+    assert is_matched(row(0.04, tol=0.05)) and not is_matched(row(0.04, tol=0.02))
+    assert spline_label(row(0.004)).startswith("B-spline, matched")
+    assert "NOT matched" in spline_label(row(0.87)) and "0.87 > 0.01" in spline_label(row(0.87))
+    assert "NOT matched" in spline_label({"match_rel_error": None})
+    # without a recorded tolerance, the fitter's own default
+    from meshlines.registry import get
+
+    assert match_tolerance({}) == get("bspline_lscm").defaults["match_rtol"]
 
 
 def test_kind_is_detected_from_the_study_name():
@@ -207,7 +269,7 @@ def test_convergence_report(stores, tmp_path):
 
 def test_robustness_report(stores, tmp_path):
     res = write_report(stores["robustness"], None, tmp_path / "r", kind="auto", mesh_for_render="replay")
-    _check(res, "robustness-tiny", 2019, ["robustness"], ["robustness", "convergence"], ["fig19-20"])
+    _check(res, "robustness-tiny", 2019, ["robustness"], ["robustness", "convergence"], ["fig19", "fig20"])
     tab = {r["group"]: r for r in Table.from_csv(res.tables["robustness"]["csv"])}
     assert set(tab) == {"fig19-both", "fig20c"}
     assert tab["fig19-both"]["fixed"] is True and tab["fig20c"]["fixed"] is False
@@ -217,7 +279,7 @@ def test_robustness_report(stores, tmp_path):
 
 def test_anatomical_report(stores, tmp_path):
     res = write_report(stores["anatomical"], None, tmp_path / "r", kind="auto", mesh_for_render="replay")
-    _check(res, "anatomical-tiny", 2022, ["fig22"], ["fig22-by-t"], ["fig22-renders"])
+    _check(res, "anatomical-tiny", 2022, ["fig22"], ["fig22-by-t"], ["fig22"])
     tab = Table.from_csv(res.tables["fig22"]["csv"])
     assert {r["dataset"] for r in tab} == {"vessel-phantom", "bone-phantom"} and len(tab) == 4
     assert all("closed" in r["curve"] for r in tab)
@@ -245,9 +307,20 @@ def test_spline_comparison_report(stores, tmp_path):
     assert len(tab) == 1 and tab[0]["pairs"] == 1
     assert tab[0]["reference_consistent"] == "1/1"  # the in-trial reference reproduces the lawonn2014 trial
     assert tab[0]["diff_mean"] == pytest.approx(tab[0]["spline_ratio_mean"] - tab[0]["smooth_ratio_mean"])
+    from meshlines.reports.paper_kinds import is_matched
+    from meshlines.studies import load_results
+
+    spline_rows = [r for r in load_results(stores["spline-comparison"]) if "bspline_matched" in r["method"]]
+    n_matched = sum(is_matched(r) for r in spline_rows)
+    assert tab[0]["matched"] == f"{n_matched}/{len(spline_rows)}"
     if RENDERS:
         cells = list(res.figures["fig23"].with_name("fig23_cells").glob("*.png"))
-        assert len(cells) == 4  # Fig. 23's columns for the one curve family
+        assert len(cells) == 4 + 3  # Fig. 23's columns for the one curve family, and its three enlarged views
+        index = json.loads(
+            res.figures["fig23"].with_name("fig23_cells").joinpath("index.json").read_text("utf-8")
+        )
+        spline_title = next(e["title"] for e in index if e["title"].startswith("Sp."))
+        assert ("B-spline, matched" in spline_title) == (n_matched == 1), spline_title
 
 
 def test_benchmark_report_lists_skipped_trials_with_their_reason(tmp_path):
@@ -273,7 +346,7 @@ def test_benchmark_report_with_the_shared_meshes(shared_meshes, tmp_path):
         _tiny("benchmark-meshes", root=str(shared_meshes)), store=store, executor="serial", progress=False
     )
     res = write_report(store, None, tmp_path / "r", kind="auto", mesh_for_render="replay")
-    _check(res, "benchmark-meshes-tiny", 2021, ["fig21"], ["fig21-by-t"], ["fig21-renders"])
+    _check(res, "benchmark-meshes-tiny", 2021, ["fig21"], ["fig21-by-t"], ["fig21"])
     tab = Table.from_csv(res.tables["fig21"]["csv"])
     assert [r["t"] for r in tab] == [0.5, 0.0] and all(r["surface"] == "cow.off" for r in tab)
 

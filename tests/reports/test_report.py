@@ -112,6 +112,9 @@ def test_table1_report_folder(tmp_path):
     for paths in res.tables.values():
         for fmt, p in paths.items():
             text = p.read_text(encoding="utf-8")
+            side = p.with_name(p.name + "-metadata.json")
+            if side.is_file():  # a plain CSV keeps its provenance in the metadata sidecar
+                text += side.read_text(encoding="utf-8")
             assert "table1-synthetic" in text and "seed 4242" in text, (fmt, p)
     for p in res.figures.values():
         assert p.read_bytes()[:8] == PNG_SIGNATURE
@@ -161,7 +164,10 @@ def test_report_with_explicit_histories_and_no_metadata(tmp_path):
     hist = {"lawonn2014[t=0.1]": [{"iteration": i, "K": 10.0 / (1 + i)} for i in range(6)]}
     res = write_report(_table1_rows(), None, tmp_path / "h", histories=hist, kind="table1")
     assert "convergence" in res.figures
-    text = res.tables["table1"]["csv"].read_text(encoding="utf-8")
+    csv = res.tables["table1"]["csv"]
+    text = csv.read_text(encoding="utf-8")
+    side = csv.with_name(csv.name + "-metadata.json")
+    text += side.read_text(encoding="utf-8") if side.is_file() else ""
     assert "study (unnamed)" in text and "seed (not recorded)" in text  # says what is missing
     _check_page(res.html)
 
