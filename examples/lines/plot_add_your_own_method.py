@@ -83,7 +83,7 @@ lines = entry.run(mesh)
 polys = lines.polylines()
 P = lines.positions.reshape(-1, 3)
 err = np.max(np.hypot(np.hypot(P[:, 0], P[:, 1]) - 2.0, np.abs(P[:, 2]) - 0.7))
-print(  # noqa: T201 - an example reports its result
+print(
     f"{registry.config_id(entry.name, {'threshold': 0.5})}: {len(lines)} segments, {len(polys)} polylines, "
     f"closed: {[p.closed for p in polys]}, max distance to the exact circles {err:.2e}"
 )

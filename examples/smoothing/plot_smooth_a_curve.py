@@ -36,7 +36,7 @@ solver = CurveSmoother(mesh)
 results = {t: solver.smooth(initial, t=t, tau=0.1, iterations=100) for t in (0.5, 0.1, 0.0)}
 for t, res in results.items():
     d = hausdorff_distance(res.initial.positions, res.curve.positions, h=0.05)
-    print(  # noqa: T201 - an example reports its result
+    print(
         f"t = {t:3.1f}: K0 = {res.K0:5.2f}, K' = {res.K:5.2f}, K'/K0 = {res.ratio:.3f}, "
         f"d·10² = {100 * d:.2f}, {res.iterations} iterations ({res.reason})"
     )
@@ -68,4 +68,4 @@ fig.tight_layout()
 
 out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("smooth_a_curve.png")
 fig.savefig(out, dpi=100)
-print(f"figure saved to {out}")  # noqa: T201
+print(f"figure saved to {out}")
