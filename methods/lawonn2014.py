@@ -1012,7 +1012,13 @@ class _Run:
             if not (sides[0][1] or sides[1][1]):
                 return None
             if min(sides[0][0], sides[1][0]) < math.pi - _EPS_THETA:
-                # a bend: the side with the smaller angle, which a split would cross
+                # a bend: the side with the smaller angle, which a split would cross; when no spoke lies
+                # inside it (p_{i-1}, v, p_{i+1} share a face) and both neighbours are edge points, the path
+                # cuts across that face: no portal, the point leaves the curve
+                small = min(sides, key=lambda s: s[0])
+                nb = (self.pts[k - 1].sp, self.pts[(k + 1) % len(self.pts)].sp)
+                if not small[1] and nb[0].kind == EDGE and nb[1].kind == EDGE:
+                    return []  # their edges are two edges of that face: the strip stays connected
                 side = min((s for s in sides if s[1]), key=lambda s: s[0])[1]
             else:
                 # locally shortest at v (both sides >= π, a saddle vertex): all such points of the pass
@@ -1043,7 +1049,7 @@ class _Run:
                 pj = portals_of(j)
                 if pj is None:
                     break
-                if j > i and pts[j - 1].sp.kind == VERTEX and pts[j].sp.kind == VERTEX:
+                if pj and edges and j > i and pts[j - 1].sp.kind == VERTEX and pts[j].sp.kind == VERTEX:
                     # two consecutive vertex points strip through different sides: the path crosses the
                     # edge between them
                     u, v = pts[j - 1].sp.verts[0], pts[j].sp.verts[0]
