@@ -135,7 +135,7 @@ _TABLE = (
 )
 
 
-def real_mesh_search_path():
+def real_mesh_search_path() -> list[tuple[Path, str]]:
     """The folders searched for the real meshes when no ``root`` is given, in order, with where each comes from.
 
     1. ``$MESHLINES_SHARED_MESHES`` when the variable is set (``meshlines study run --meshes DIR`` sets it
@@ -165,7 +165,7 @@ def real_mesh_search_path():
     return out
 
 
-def real_mesh_root(root=None):
+def real_mesh_root(root: str | os.PathLike[str] | None = None) -> Path:
     """The folder the real meshes are read from: ``root`` when given, else the first existing folder of
     :func:`real_mesh_search_path` (its first entry when none exists)."""
     if root is not None:
@@ -174,7 +174,7 @@ def real_mesh_root(root=None):
     return next((p for p, _ in candidates if p.is_dir()), candidates[0][0])
 
 
-def real_mesh_hint(root=None):
+def real_mesh_hint(root: str | os.PathLike[str] | None = None) -> str:
     """One sentence on where the real meshes were looked for and how to point at them (for skip messages).
 
     Examples
@@ -204,7 +204,7 @@ def _resolve_root(root):
     return Path(root).expanduser()
 
 
-def real_mesh_catalogue(root=None):
+def real_mesh_catalogue(root: str | os.PathLike[str] | None = None) -> tuple[RealMesh, ...]:
     """List the shared real meshes with their tags (nothing is loaded).
 
     Parameters
@@ -236,7 +236,7 @@ def real_mesh_catalogue(root=None):
     return tuple(rows)
 
 
-def find_real_mesh(name, root=None):
+def find_real_mesh(name: str, root: str | os.PathLike[str] | None = None) -> Path:
     """Path of a catalogued real mesh.
 
     Parameters

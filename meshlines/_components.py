@@ -10,8 +10,12 @@ is loaded anyway, use :func:`scipy.sparse.csgraph.connected_components`. Both gi
 from __future__ import annotations
 
 import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["connected_components"]
 
@@ -38,7 +42,7 @@ def _numpy_components(n, a, b):
     return None  # pathological: let SciPy finish
 
 
-def connected_components(n, a, b, *, method="auto"):
+def connected_components(n: int, a: ArrayLike, b: ArrayLike, *, method: str = "auto") -> np.ndarray:
     """Component label of each of ``n`` vertices of the undirected graph with edges ``(a[i], b[i])``.
 
     Parameters

@@ -28,7 +28,7 @@ class MeshError(ValueError):
     Subclasses ``ValueError`` so callers may catch either. ``elements`` lists the offending element ids.
     """
 
-    def __init__(self, message, elements=None):
+    def __init__(self, message: str, elements: list[int] | None = None) -> None:
         super().__init__(message)
         self.elements = [] if elements is None else list(elements)
 

@@ -216,7 +216,8 @@ def check_smoother_result(res: Any, mesh: Any, curve: Any, *, where: str = "resu
     from .surface_curve import SurfaceCurve
 
     out = getattr(res, "curve", None)
-    _require(isinstance(out, SurfaceCurve), where, "the result needs a .curve that is a SurfaceCurve")
+    if not isinstance(out, SurfaceCurve):
+        raise ConformanceError(f"{where}: the result needs a .curve that is a SurfaceCurve")
     _require(out.mesh is mesh, where, "the result curve must lie on the input mesh")
     SurfaceCurve(mesh, out.points, closed=out.closed)  # a valid curve (raises CurveError otherwise)
     _require(out.closed == curve.closed, where, "the result must be closed exactly when the input is")

@@ -21,10 +21,15 @@ convention for evaluation only; the smoothing method never moves points onto the
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .surface_curve import EDGE, FACE, VERTEX, CurveError, point_faces
+
+if TYPE_CHECKING:
+    from .mesh import Mesh
+    from .surface_curve import SurfaceCurve, SurfacePoint
 
 __all__ = [
     "geodesic_curvature",
@@ -35,7 +40,7 @@ __all__ = [
 ]
 
 
-def edge_unfolding(mesh, a, b):
+def edge_unfolding(mesh: Mesh, a: int, b: int) -> Any:
     """Unfold the two triangles at edge ``(a, b)`` isometrically into the plane.
 
     ``a`` maps to (0, 0) and ``b`` to (ℓ, 0). The face that runs the edge as ``a -> b`` (counter-clockwise) has
@@ -57,7 +62,7 @@ def edge_unfolding(mesh, a, b):
     ev = xb - xa
     ell = float(np.sqrt(ev @ ev))
     e = ev / ell
-    out = {"length": ell, "faces": {}}
+    out: dict[str, Any] = {"length": ell, "faces": {}}
     for f in mesh.edge_faces[mesh.edge_id(a, b)]:
         if f < 0:
             continue
@@ -179,7 +184,9 @@ def point_xyz(VL, p):
     return (x, y, z)
 
 
-def vertex_side_angles(mesh, prev, v, nxt):
+def vertex_side_angles(
+    mesh: Mesh, prev: SurfacePoint, v: int, nxt: SurfacePoint
+) -> tuple[float, float, float]:
     """Surface side angles ``(theta_l, theta_r, theta)`` at vertex ``v`` for the path ``prev -> v -> nxt``.
 
     The left angle is the counter-clockwise sweep from the direction of ``nxt`` to that of ``prev``.
@@ -201,7 +208,7 @@ def vertex_side_angles(mesh, prev, v, nxt):
     return 2 * math.pi - right, right, 2 * math.pi
 
 
-def geodesic_curvature(mesh, prev, p, nxt):
+def geodesic_curvature(mesh: Mesh, prev: SurfacePoint, p: SurfacePoint, nxt: SurfacePoint) -> float:
     """Signed discrete geodesic curvature (radians) at surface point ``p`` between ``prev`` and ``nxt``.
 
     See the module notes for the definition and the sign.
@@ -216,7 +223,7 @@ def geodesic_curvature(mesh, prev, p, nxt):
     raise CurveError(f"p: unknown point kind {p.kind!r}")
 
 
-def geodesic_curvatures(curve):
+def geodesic_curvatures(curve: SurfaceCurve) -> np.ndarray:
     """(N,) signed curvature at every point of ``curve``; 0 at the two end points of an open curve."""
     pts = curve.points
     n = len(pts)
@@ -227,7 +234,7 @@ def geodesic_curvatures(curve):
     return out
 
 
-def total_geodesic_curvature(curve, *, signed=False):
+def total_geodesic_curvature(curve: SurfaceCurve, *, signed: bool = False) -> float:
     """Total discrete geodesic curvature K = Σ|κ_i| (interior points of open curves, all of closed ones).
 
     Parameters

@@ -14,12 +14,18 @@ compiled geometry library; the tests compare the path lengths with libigl's ``di
 from __future__ import annotations
 
 import warnings
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 from scipy.sparse import csgraph
 
 from ._validation import check_int
 from .surface_curve import CurveError, SurfaceCurve, SurfacePoint
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .mesh import Mesh
 
 __all__ = [
     "dijkstra_path",
@@ -41,7 +47,7 @@ def _check_vertex(mesh, v, name):
     return v
 
 
-def dijkstra_path(mesh, source, target):
+def dijkstra_path(mesh: Mesh, source: int, target: int) -> list[int]:
     """Shortest edge path from ``source`` to ``target`` as a list of vertex ids (both included).
 
     Raises
@@ -77,7 +83,7 @@ class HairpinWarning(UserWarning):
 HAIRPINS = ("prune", "keep")
 
 
-def find_hairpins(points, *, closed=False):
+def find_hairpins(points: Sequence[SurfacePoint], *, closed: bool = False) -> list[tuple[int, int]]:
     """Hairpins of a point sequence: tips ``i`` whose two neighbours coincide (``p[i-1] == p[i+1]``).
 
     At such a tip the curve turns back on itself (|κ| = π, zero width). The *depth* of a hairpin is the
@@ -145,7 +151,9 @@ def _prune_spurs(path, picks, closed):
     return path, [(c, k) for k, c in enumerate(tags) if c >= 0], spurs
 
 
-def dijkstra_curve(mesh, control_vertices, *, closed=False, hairpins="prune"):
+def dijkstra_curve(
+    mesh: Mesh, control_vertices: Sequence[int], *, closed: bool = False, hairpins: str = "prune"
+) -> SurfaceCurve:
     """Join control vertices by Dijkstra shortest edge paths into a surface curve of vertex points.
 
     Parameters
@@ -245,7 +253,7 @@ def dijkstra_curve(mesh, control_vertices, *, closed=False, hairpins="prune"):
     return curve
 
 
-def snap_polyline(mesh, polyline, *, closed=False):
+def snap_polyline(mesh: Mesh, polyline: ArrayLike, *, closed: bool = False) -> SurfaceCurve:
     """Snap a 3D polyline near the surface to the nearest mesh vertices and join them by Dijkstra paths.
 
     Consecutive polyline points that snap to the same vertex are merged.
@@ -270,7 +278,14 @@ def snap_polyline(mesh, polyline, *, closed=False):
     return dijkstra_curve(mesh, cv, closed=closed)
 
 
-def plane_cut_curve(mesh, origin, normal, *, component=None, seed=None):
+def plane_cut_curve(
+    mesh: Mesh,
+    origin: ArrayLike,
+    normal: ArrayLike,
+    *,
+    component: int | None = None,
+    seed: ArrayLike | None = None,
+) -> SurfaceCurve:
     """The intersection of the mesh with a plane, as a surface curve of edge (and vertex) points.
 
     The intersection polylines come from CGAL's ``Polygon_mesh_slicer``; every point is snapped to the mesh
@@ -374,7 +389,7 @@ def _snap_to_plane_crossings(mesh, line, o, nrm):
     return [cand[i] for i in idx]
 
 
-def curve_on_mesh(mesh, curve, *, closed=False):
+def curve_on_mesh(mesh: Mesh, curve: Any, *, closed: bool = False) -> SurfaceCurve:
     """The curve a smoother works on: a :class:`SurfaceCurve` on ``mesh`` (rebound when it lives on a mesh
     with the same connectivity), or control vertex ids joined by Dijkstra paths (``closed`` closes the loop).
 

@@ -27,10 +27,14 @@ import re
 import struct
 import warnings
 import zlib
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from meshlines._validation import check_mesh_arrays
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["MeshIOError", "read_mesh", "write_mesh"]
 
@@ -69,7 +73,9 @@ def _err(name, message, line=None):
 # ----------------------------------------------------------------------------------------------------------
 
 
-def read_mesh(path, *, weld=None, weld_tol=None):
+def read_mesh(
+    path: str | os.PathLike[str], *, weld: bool | None = None, weld_tol: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Read a triangle mesh file into vertex and face arrays.
 
     The format is chosen from the extension (case-insensitive): ``.off``, ``.obj``, ``.ply``, ``.stl``,
@@ -219,7 +225,7 @@ def _read_other(name, ext, weld, weld_tol):
     return _finish(name, V, F, weld=False if weld is None else weld, weld_tol=weld_tol)
 
 
-def write_mesh(path, V, F):
+def write_mesh(path: str | os.PathLike[str], V: ArrayLike, F: ArrayLike) -> None:
     """Write a triangle mesh to a file, choosing the format from the extension.
 
     Parameters

@@ -7,14 +7,19 @@ that change a mesh build a new one.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._components import connected_components
 from ._validation import MeshError, check_mesh_arrays
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["Mesh", "OneRing", "require_manifold"]
 
@@ -40,7 +45,7 @@ class OneRing:
     theta: float
     boundary: bool
 
-    def spoke_position(self, w):
+    def spoke_position(self, w: int) -> int:
         """Index of spoke vertex ``w`` in ``spokes`` (``ValueError`` if ``w`` is not a neighbour)."""
         return self.spokes.index(w)
 
@@ -179,7 +184,15 @@ class Mesh:
     True
     """
 
-    def __init__(self, V, F, *, allow_degenerate=False, allow_nonmanifold=False, name=None):
+    def __init__(
+        self,
+        V: ArrayLike,
+        F: ArrayLike,
+        *,
+        allow_degenerate: bool = False,
+        allow_nonmanifold: bool = False,
+        name: str | None = None,
+    ) -> None:
         try:
             V, F = check_mesh_arrays(V, F, name=name or "mesh")
         except (TypeError, ValueError) as e:
@@ -192,8 +205,9 @@ class Mesh:
         self._V = _readonly(V)
         self._F = _readonly(F)
         self.name = name or "mesh"
-        self._one_rings = {}
-        self._cache = {}  # per-mesh caches of derived data (edge unfoldings, k-ring radii ...)
+        self._one_rings: dict[int, OneRing] = {}
+        # per-mesh caches of derived data (edge unfoldings, k-ring radii ...)
+        self._cache: dict[Any, Any] = {}
         _check_scale(V, F, self.is_referenced, self.name)
         if not allow_degenerate:
             self._check_degenerate()
@@ -204,7 +218,7 @@ class Mesh:
     # ----------------------------------------------------------------------------------------------------
     # construction helpers
     @classmethod
-    def from_file(cls, path, **kwargs):
+    def from_file(cls, path: str | os.PathLike[str], **kwargs: Any) -> Mesh:
         """Read a mesh file (OFF, OBJ, PLY, STL, VTK, VTP) with :func:`meshlines.io.read_mesh`."""
         from .io import read_mesh
 
@@ -214,32 +228,32 @@ class Mesh:
         return cls(V, F, **kwargs)
 
     @classmethod
-    def from_pyvista(cls, data, **kwargs):
+    def from_pyvista(cls, data: Any, **kwargs: Any) -> Mesh:
         """A mesh from a pyvista ``PolyData`` of triangles (see :func:`meshlines.interop.from_pyvista`)."""
         from .interop import from_pyvista
 
         return from_pyvista(data, **kwargs)
 
-    def to_pyvista(self):
+    def to_pyvista(self) -> Any:
         """This mesh as a pyvista ``PolyData`` (see :func:`meshlines.interop.to_pyvista`)."""
         from .interop import to_pyvista
 
         return to_pyvista(self)
 
     @classmethod
-    def from_trimesh(cls, obj, **kwargs):
+    def from_trimesh(cls, obj: Any, **kwargs: Any) -> Mesh:
         """A mesh from a ``trimesh.Trimesh`` (see :func:`meshlines.interop.from_trimesh`)."""
         from .interop import from_trimesh
 
         return from_trimesh(obj, **kwargs)
 
-    def to_trimesh(self):
+    def to_trimesh(self) -> Any:
         """This mesh as a ``trimesh.Trimesh`` with ``process=False`` (see :func:`meshlines.interop.to_trimesh`)."""
         from .interop import to_trimesh
 
         return to_trimesh(self)
 
-    def transformed(self, R=None, t=None, scale=1.0):
+    def transformed(self, R: ArrayLike | None = None, t: ArrayLike | None = None, scale: float = 1.0) -> Mesh:
         """Return a new mesh with vertices ``scale * V @ R.T + t`` (same connectivity)."""
         X = self._V * float(scale)
         if R is not None:
@@ -256,25 +270,25 @@ class Mesh:
     # ----------------------------------------------------------------------------------------------------
     # raw data
     @property
-    def V(self):
+    def V(self) -> np.ndarray:
         """(n, 3) read-only float64 vertex positions."""
         return self._V
 
     @property
-    def F(self):
+    def F(self) -> np.ndarray:
         """(m, 3) read-only int64 triangles."""
         return self._F
 
     @property
-    def n_vertices(self):
+    def n_vertices(self) -> int:
         return int(self._V.shape[0])
 
     @property
-    def n_faces(self):
+    def n_faces(self) -> int:
         return int(self._F.shape[0])
 
     @property
-    def n_edges(self):
+    def n_edges(self) -> int:
         return int(self.edges.shape[0])
 
     # ----------------------------------------------------------------------------------------------------
@@ -477,22 +491,22 @@ class Mesh:
         return _readonly(edges), _readonly(face_edges), _readonly(edge_faces), ukey
 
     @property
-    def edges(self):
+    def edges(self) -> np.ndarray:
         """(ne, 2) unique undirected edges ``(a, b)`` with ``a < b``, sorted."""
         return self._edge_data[0]
 
     @property
-    def face_edges(self):
+    def face_edges(self) -> np.ndarray:
         """(m, 3) edge id of the edge ``(F[f, k], F[f, (k + 1) % 3])``."""
         return self._edge_data[1]
 
     @property
-    def edge_faces(self):
+    def edge_faces(self) -> np.ndarray:
         """(ne, 2) faces of each edge: slot 0 holds the face that runs the edge as ``a -> b`` (``a < b``),
         slot 1 the face that runs it as ``b -> a``; ``-1`` where there is none (boundary)."""
         return self._edge_data[2]
 
-    def edge_id(self, a, b):
+    def edge_id(self, a: int, b: int) -> int:
         """Id of the undirected edge ``{a, b}``, or ``-1`` if it is not an edge of the mesh."""
         a, b = (int(a), int(b)) if a < b else (int(b), int(a))
         if a < 0 or b >= self.n_vertices or a == b:
@@ -502,7 +516,7 @@ class Mesh:
         i = int(np.searchsorted(ukey, key))
         return i if i < ukey.size and ukey[i] == key else -1
 
-    def edge_ids(self, a, b):
+    def edge_ids(self, a: ArrayLike, b: ArrayLike) -> np.ndarray:
         """Vectorised :meth:`edge_id` for integer arrays ``a`` and ``b``."""
         a = np.asarray(a, dtype=np.int64)
         b = np.asarray(b, dtype=np.int64)
@@ -523,32 +537,32 @@ class Mesh:
         np.add.at(ptr, rows + 1, 1)
         return _readonly(np.cumsum(ptr)), _readonly(idx)
 
-    def vertex_faces(self, v):
+    def vertex_faces(self, v: int) -> np.ndarray:
         """Faces incident to vertex ``v`` (unordered)."""
         ptr, idx = self._vertex_face_csr
         return idx[ptr[v] : ptr[v + 1]]
 
     @cached_property
-    def is_boundary_edge(self):
+    def is_boundary_edge(self) -> np.ndarray:
         """(ne,) bool: edges with a single incident face."""
         return _readonly((self.edge_faces < 0).any(axis=1))
 
     @cached_property
-    def is_boundary_vertex(self):
+    def is_boundary_vertex(self) -> np.ndarray:
         """(n,) bool: vertices on a boundary edge."""
         mask = np.zeros(self.n_vertices, dtype=bool)
         mask[self.edges[self.is_boundary_edge].ravel()] = True
         return _readonly(mask)
 
     @cached_property
-    def is_referenced(self):
+    def is_referenced(self) -> np.ndarray:
         """(n,) bool: vertices used by at least one face."""
         mask = np.zeros(self.n_vertices, dtype=bool)
         mask[self._F.ravel()] = True
         return _readonly(mask)
 
     @cached_property
-    def boundary_loops(self):
+    def boundary_loops(self) -> list[list[int]]:
         """Boundary loops as lists of vertex ids, each oriented like its faces."""
         F = self._F
         nxt = {}
@@ -575,7 +589,7 @@ class Mesh:
         return loops
 
     @cached_property
-    def vertex_adjacency(self):
+    def vertex_adjacency(self) -> Any:
         """(n, n) sparse CSR matrix of edge lengths (symmetric)."""
         E = self.edges
         w = self.edge_lengths
@@ -586,7 +600,7 @@ class Mesh:
         return A.tocsr()
 
     @cached_property
-    def components(self):
+    def components(self) -> np.ndarray:
         """(n,) int label of the connected component of each vertex (unreferenced vertices get -1)."""
         E = self.edges
         labels = connected_components(self.n_vertices, E[:, 0], E[:, 1])
@@ -602,16 +616,16 @@ class Mesh:
         return _readonly(out)
 
     @property
-    def n_components(self):
+    def n_components(self) -> int:
         return int(self.components.max()) + 1
 
     @cached_property
-    def euler_characteristic(self):
+    def euler_characteristic(self) -> int:
         """V - E + F over referenced vertices."""
         return int(self.is_referenced.sum()) - self.n_edges + self.n_faces
 
     @cached_property
-    def genus(self):
+    def genus(self) -> list[int]:
         """Genus per component, from 2 - 2g - b = chi (b = number of boundary loops)."""
         comp = self.components
         fcomp = comp[self._F[:, 0]]
@@ -628,12 +642,12 @@ class Mesh:
     # ----------------------------------------------------------------------------------------------------
     # geometry
     @cached_property
-    def edge_lengths(self):
+    def edge_lengths(self) -> np.ndarray:
         E = self.edges
         return _readonly(np.linalg.norm(self._V[E[:, 1]] - self._V[E[:, 0]], axis=1))
 
     @cached_property
-    def mean_edge_length(self):
+    def mean_edge_length(self) -> float:
         return float(self.edge_lengths.mean())
 
     @cached_property
@@ -658,13 +672,13 @@ class Mesh:
         return np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
 
     @cached_property
-    def face_areas(self):
+    def face_areas(self) -> np.ndarray:
         if self._face_geometry is not None:
             return _readonly(self._face_geometry[1])
         return _readonly(0.5 * np.linalg.norm(self._face_cross, axis=1))
 
     @cached_property
-    def face_normals(self):
+    def face_normals(self) -> np.ndarray:
         """(m, 3) unit face normals (zero for degenerate faces)."""
         if self._face_geometry is not None:
             return _readonly(self._face_geometry[2])
@@ -673,7 +687,7 @@ class Mesh:
         return _readonly(np.divide(c, nrm, out=np.zeros_like(c), where=nrm > 0))
 
     @cached_property
-    def corner_angles(self):
+    def corner_angles(self) -> np.ndarray:
         """(m, 3) interior angle of face ``f`` at corner ``k`` (at vertex ``F[f, k]``), via atan2."""
         if self._face_geometry is not None:
             return _readonly(self._face_geometry[3])
@@ -690,14 +704,14 @@ class Mesh:
         return _readonly(out)
 
     @cached_property
-    def angle_sums(self):
+    def angle_sums(self) -> np.ndarray:
         """(n,) total angle theta(v) of the faces around each vertex."""
         th = np.zeros(self.n_vertices)
         np.add.at(th, self._F.ravel(), self.corner_angles.ravel())
         return _readonly(th)
 
     @cached_property
-    def vertex_normals(self):
+    def vertex_normals(self) -> np.ndarray:
         """(n, 3) unit vertex normals, weighted by corner angle."""
         N = np.zeros((self.n_vertices, 3))
         fn = self.face_normals
@@ -708,13 +722,13 @@ class Mesh:
         return _readonly(np.divide(N, nrm, out=np.zeros_like(N), where=nrm > 0))
 
     @cached_property
-    def bounding_box(self):
+    def bounding_box(self) -> np.ndarray:
         V = self._V[self.is_referenced]
         return _readonly(np.stack([V.min(axis=0), V.max(axis=0)]))
 
     # ----------------------------------------------------------------------------------------------------
     # one-rings
-    def one_ring(self, v):
+    def one_ring(self, v: int) -> OneRing:
         """The counter-clockwise ordered :class:`OneRing` of vertex ``v`` (cached)."""
         v = int(v)
         ring = self._one_rings.get(v)
@@ -761,7 +775,7 @@ class Mesh:
         self._one_rings[v] = ring
         return ring
 
-    def k_ring(self, v, k):
+    def k_ring(self, v: int, k: int) -> list[int]:
         """Vertices within ``k`` edge hops of ``v`` (breadth-first search), ``v`` included."""
         A = self.vertex_adjacency
         ring = {int(v)}
@@ -778,7 +792,7 @@ class Mesh:
         return sorted(ring)
 
     # ----------------------------------------------------------------------------------------------------
-    def summary(self):
+    def summary(self) -> dict[str, Any]:
         """A dict of counts and statistics (used by ``meshlines info``)."""
         el = self.edge_lengths
         return {
@@ -801,7 +815,7 @@ class Mesh:
         }
 
 
-def require_manifold(mesh, *, what):
+def require_manifold(mesh: Mesh, *, what: str) -> Mesh:
     """Return ``mesh`` if it is a :class:`Mesh` built with the manifold checks on, else raise naming ``mesh``.
 
     ``what`` names the caller in the message, e.g. ``"the smoothing method"``.

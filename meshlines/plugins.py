@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import importlib.metadata as _metadata
 import warnings
+from typing import Any
 
 from . import registry as _registry
 
@@ -67,7 +68,7 @@ def _same_definition(a, b):
     return (a.__module__, a.__qualname__) == (b.__module__, b.__qualname__)
 
 
-def load_entry_points(group="meshlines.lines"):
+def load_entry_points(group: str = "meshlines.lines") -> list[type[_registry.Entry]]:
     """Load and register the registry entries published in the entry-point ``group``.
 
     Parameters
@@ -101,7 +102,7 @@ def load_entry_points(group="meshlines.lines"):
     return loaded
 
 
-def study_imports(meta):
+def study_imports(meta: dict[str, Any]) -> list[str]:
     """The modules a study imports (its ``imports`` key), from a results store's metadata.
 
     Parameters
@@ -144,7 +145,7 @@ def study_imports(meta):
     return [m for m in mods if isinstance(m, str)]
 
 
-def import_study_modules(meta):
+def import_study_modules(meta: dict[str, Any]) -> list[str]:
     """Import the modules a study imports, so that its plugin methods and datasets are registered here.
 
     A report, a status or a replay of a study whose TOML says ``imports = ["mypkg"]`` needs ``mypkg``'s

@@ -24,6 +24,7 @@ from __future__ import annotations
 import importlib
 import itertools
 import re
+from typing import Any, Sequence, TypeVar
 
 __all__ = [
     "Entry",
@@ -37,25 +38,26 @@ __all__ = [
     "select",
 ]
 
-_REGISTRY = {}
+_REGISTRY: dict[str, type[Entry]] = {}
+E = TypeVar("E", bound="Entry")
 
 
 class Entry:
     """Base class for registered methods and baselines."""
 
-    name = None
-    role = "smoother"
-    description = ""
-    parameters = {}  # grid: {param: [values, ...]}
-    defaults = {}
-    requirements = ()
+    name: str | None = None
+    role: str = "smoother"
+    description: str = ""
+    parameters: dict[str, list[Any]] = {}  # grid: {param: [values, ...]}
+    defaults: dict[str, Any] = {}
+    requirements: tuple[str, ...] = ()
 
-    def skip(self, **problem):
+    def skip(self, **problem: Any) -> tuple[bool, str]:
         """Return ``(True, reason)`` for a problem this entry cannot handle (default: never skip)."""
         return False, ""
 
-    def missing_requirements(self):
-        out = []
+    def missing_requirements(self) -> list[str]:
+        out: list[str] = []
         for mod in self.requirements:
             try:
                 importlib.import_module(mod)
@@ -63,7 +65,7 @@ class Entry:
                 out.append(mod)
         return out
 
-    def check_params(self, params):
+    def check_params(self, params: dict[str, Any]) -> dict[str, Any]:
         unknown = set(params) - set(self.defaults) - set(self.parameters)
         if unknown:
             raise ValueError(
@@ -71,7 +73,7 @@ class Entry:
             )
         return {**self.defaults, **params}
 
-    def run(self, mesh, curve, **params):  # pragma: no cover - interface
+    def run(self, mesh: Any, curve: Any = None, **params: Any) -> Any:  # pragma: no cover - interface
         raise NotImplementedError
 
 
@@ -83,8 +85,8 @@ class SolverEntry(Entry):
     are freed), and meshes built without the manifold checks are skipped with a reason.
     """
 
-    solver_class = None
-    solve_method = "smooth"
+    solver_class: Any = None
+    solve_method: str = "smooth"
 
     def __init__(self):
         import weakref
@@ -107,7 +109,7 @@ class SolverEntry(Entry):
         return getattr(self.solver(mesh), self.solve_method)(curve, **self.check_params(params))
 
 
-def register(entry_cls):
+def register(entry_cls: type[E]) -> type[E]:
     """Register an :class:`Entry` subclass (usable as a decorator); names must be unique."""
     if not entry_cls.name or not re.fullmatch(r"[A-Za-z0-9_\-]+", entry_cls.name):
         raise ValueError(f"entry name: must be a non-empty identifier, got {entry_cls.name!r}")
@@ -134,13 +136,13 @@ def _load_roles():
         load_entry_points("meshlines.lines")
 
 
-def available(role=None):
+def available(role: str | None = None) -> list[str]:
     """Sorted names of registered entries (optionally of one role)."""
     _load_roles()
     return sorted(n for n, c in _REGISTRY.items() if role is None or c.role == role)
 
 
-def get(name):
+def get(name: str) -> Entry:
     """A fresh instance of the registered entry ``name``."""
     _load_roles()
     try:
@@ -149,7 +151,7 @@ def get(name):
         raise ValueError(f"method: unknown method {name!r}; available: {available()}") from None
 
 
-def expand_grid(grid):
+def expand_grid(grid: dict[str, Any]) -> list[dict[str, Any]]:
     """Cartesian product of a ``{param: [values]}`` dict as a list of dicts (sorted keys)."""
     if not grid:
         return [{}]
@@ -167,7 +169,7 @@ def _fmt(v):
     return str(v)
 
 
-def config_id(name, params):
+def config_id(name: str, params: dict[str, Any]) -> str:
     """Readable configuration id ``name[k=v,...]`` (keys sorted)."""
     if not params:
         return name
@@ -185,7 +187,7 @@ def _parse_value(text):
     return text
 
 
-def parse_config_id(text):
+def parse_config_id(text: str) -> tuple[str, dict[str, Any]]:
     """Inverse of :func:`config_id`; values are parsed as int, float, bool or str. Lists use ``|``:
     ``lawonn2014[t=0.5|0.1]`` gives ``{'t': [0.5, 0.1]}`` (a grid)."""
     m = re.fullmatch(r"\s*([A-Za-z0-9_\-]+)\s*(?:\[(.*)\])?\s*", text)
@@ -203,7 +205,7 @@ def parse_config_id(text):
     return name, params
 
 
-def select(patterns):
+def select(patterns: Sequence[str]) -> list[tuple[Entry, dict[str, Any], str]]:
     """Expand ``name[k=v|w,...]`` patterns into ``(entry, params, config_id)`` triples."""
     out = []
     for pat in patterns:

@@ -9,10 +9,17 @@ curve lies on the surface (``curve_smoothing.md`` §2.2).
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .mesh import Mesh
 
 __all__ = ["SurfacePoint", "SurfaceCurve", "CurveError"]
 
@@ -44,11 +51,11 @@ class SurfacePoint:
     face: int = -1
 
     @staticmethod
-    def vertex(v):
+    def vertex(v: int) -> SurfacePoint:
         return SurfacePoint(VERTEX, (int(v),), (1.0,))
 
     @staticmethod
-    def edge(a, b, s):
+    def edge(a: int, b: int, s: float) -> SurfacePoint:
         """Point ``(1 - s) x_a + s x_b``; ``s`` in ``[0, 1]``, ends return vertex points."""
         a, b, s = int(a), int(b), float(s)
         if not np.isfinite(s) or s < 0.0 or s > 1.0:
@@ -64,7 +71,7 @@ class SurfacePoint:
         return SurfacePoint(EDGE, (a, b), (1.0 - s, s))
 
     @staticmethod
-    def face_point(f, verts, bary):
+    def face_point(f: int, verts: Sequence[int], bary: Sequence[float]) -> SurfacePoint:
         """Point inside face ``f`` with vertex ids ``verts`` and barycentric coordinates ``bary``."""
         bary = tuple(float(x) for x in bary)
         if len(bary) != 3 or not all(np.isfinite(bary)) or min(bary) < 0 or abs(sum(bary) - 1) > 1e-9:
@@ -72,11 +79,11 @@ class SurfacePoint:
         return SurfacePoint(FACE, tuple(int(v) for v in verts), bary, int(f))
 
     @property
-    def s(self):
+    def s(self) -> float:
         """Edge parameter of an edge point (measured from ``verts[0]``)."""
         return self.weights[1] if self.kind == EDGE else 0.0
 
-    def position(self, V):
+    def position(self, V: ArrayLike) -> np.ndarray:
         """3D position for vertex array ``V``."""
         V = np.asarray(V)
         if self.kind == VERTEX:
@@ -86,7 +93,7 @@ class SurfacePoint:
         w = np.asarray(self.weights)
         return w @ V[list(self.verts)]
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         if self.kind == VERTEX:
             return {"kind": VERTEX, "v": self.verts[0]}
         if self.kind == EDGE:
@@ -94,7 +101,7 @@ class SurfacePoint:
         return {"kind": FACE, "f": self.face, "verts": list(self.verts), "bary": list(self.weights)}
 
     @staticmethod
-    def from_dict(d):
+    def from_dict(d: dict[str, Any]) -> SurfacePoint:
         """The point of a :meth:`to_dict` dict; ids must be JSON integers and parameters JSON numbers (no
         ``10.7`` or ``"10"`` for a vertex id), else :class:`CurveError`."""
         if not isinstance(d, dict):
@@ -177,7 +184,15 @@ class SurfaceCurve:
     1.414214
     """
 
-    def __init__(self, mesh, points, *, closed=False, validate=True, picks=None):
+    def __init__(
+        self,
+        mesh: Mesh,
+        points: Sequence[SurfacePoint],
+        *,
+        closed: bool = False,
+        validate: bool = True,
+        picks: Sequence[int] | None = None,
+    ) -> None:
         self.mesh = mesh
         self.points = tuple(points)
         self.closed = bool(closed)
@@ -187,7 +202,7 @@ class SurfaceCurve:
             if any(k < 0 or k >= len(self.points) for k in idx):
                 raise CurveError(f"picks: indices must lie in [0, {len(self.points)}), got {idx}")
             self.picks = tuple(idx)
-        self.hairpins = None  # set by dijkstra_curve: what it found and pruned
+        self.hairpins: dict[str, Any] | None = None  # set by dijkstra_curve: what it found and pruned
         if validate:
             self._validate()
 
@@ -237,14 +252,14 @@ class SurfaceCurve:
         kinds = self.kind_counts()
         return f"SurfaceCurve(n_points={len(self)}, closed={self.closed}, kinds={kinds})"
 
-    def kind_counts(self):
+    def kind_counts(self) -> dict[str, int]:
         out = {VERTEX: 0, EDGE: 0, FACE: 0}
         for p in self.points:
             out[p.kind] += 1
         return out
 
     @property
-    def positions(self):
+    def positions(self) -> np.ndarray:
         """(N, 3) float64 positions of the points (the closing point is not repeated)."""
         V = self.mesh.V
         out = np.empty((len(self.points), 3))
@@ -255,22 +270,22 @@ class SurfaceCurve:
                 out[i] = np.asarray(p.weights) @ V[list(p.verts)]
         return out
 
-    def polyline(self):
+    def polyline(self) -> np.ndarray:
         """(N', 3) positions as a 3D polyline; a closed curve repeats its first point at the end."""
         P = self.positions
         return np.vstack([P, P[:1]]) if self.closed else P
 
     @property
-    def length(self):
+    def length(self) -> float:
         return float(np.linalg.norm(np.diff(self.polyline(), axis=0), axis=1).sum())
 
-    def with_mesh(self, mesh):
+    def with_mesh(self, mesh: Mesh) -> SurfaceCurve:
         """The same surface points on another mesh with identical connectivity (e.g. moved vertices)."""
         return SurfaceCurve(mesh, self.points, closed=self.closed)
 
     # ------------------------------------------------------------------------------------------
     # export / import
-    def to_json(self, path=None, **meta):
+    def to_json(self, path: str | os.PathLike[str] | None = None, **meta: Any) -> str:
         """Serialise as JSON (surface points plus positions for convenience); write to ``path`` if given."""
         doc = {
             "format": "meshlines.surface_curve/1",
@@ -292,9 +307,10 @@ class SurfaceCurve:
         return text
 
     @classmethod
-    def from_json(cls, mesh, source):
+    def from_json(cls, mesh: Mesh, source: str | os.PathLike[str]) -> SurfaceCurve:
         """Read a curve written by :meth:`to_json` (a path or a JSON string) onto ``mesh``."""
-        text, where = source, "curve JSON"
+        text: Any = source
+        where = "curve JSON"
         if isinstance(source, Path) or (isinstance(source, str) and not source.lstrip().startswith("{")):
             where = str(source)
             try:
@@ -336,13 +352,13 @@ class SurfaceCurve:
             raise CurveError("curve JSON: 'picks' must be a list of integer point indices")
         return cls(mesh, pts, closed=bool(doc.get("closed", False)), picks=picks)
 
-    def to_pyvista(self):
+    def to_pyvista(self) -> Any:
         """This curve as a pyvista ``PolyData`` polyline (see :func:`meshlines.interop.curve_to_pyvista`)."""
         from .interop import curve_to_pyvista
 
         return curve_to_pyvista(self)
 
-    def to_vtk(self, path):
+    def to_vtk(self, path: str | os.PathLike[str]) -> None:
         """Write the curve as a legacy ASCII VTK polyline (no VTK installation needed)."""
         P = self.positions
         n = len(P)
@@ -355,7 +371,7 @@ class SurfaceCurve:
         Path(path).write_text("\n".join(lines) + "\n")
 
     @staticmethod
-    def read_vtk_polyline(path):
+    def read_vtk_polyline(path: str | os.PathLike[str]) -> tuple[np.ndarray, bool]:
         """Read the positions of a polyline written by :meth:`to_vtk`; returns ``(P, closed)``."""
         try:
             toks = Path(path).read_text().split()

@@ -9,11 +9,15 @@ method passes: ``conformance.check_lines_method("my_lines")``, ``conformance.che
 from __future__ import annotations
 
 import sys
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
 
 from . import conformance  # the interface checks of registry entries, for plugin authors' tests
 from .mesh import Mesh
+
+if TYPE_CHECKING:
+    from .surface_curve import SurfaceCurve
 
 # importable as ``meshlines.testing.conformance`` too (``from meshlines.testing.conformance import ...``)
 sys.modules.setdefault(__name__ + ".conformance", conformance)
@@ -31,7 +35,9 @@ __all__ = [
 ]
 
 
-def grid(n, h=1.0, *, alternate=False, origin=(0.0, 0.0)):
+def grid(
+    n: int, h: float = 1.0, *, alternate: bool = False, origin: tuple[float, float] = (0.0, 0.0)
+) -> tuple[np.ndarray, np.ndarray]:
     """Planar (n+1) x (n+1) vertex grid with spacing h: ``(V, F)``; ``alternate`` flips every other diagonal."""
     k = n + 1
     i, j = np.meshgrid(np.arange(k), np.arange(k))
@@ -44,7 +50,7 @@ def grid(n, h=1.0, *, alternate=False, origin=(0.0, 0.0)):
     return V, np.asarray(F)
 
 
-def height_field(n=24, seed=1, noise=0.2):
+def height_field(n: int = 24, seed: int = 1, noise: float = 0.2) -> tuple[Mesh, int]:
     """A cubic height field over [-1, 1]^2 with parametric noise of `noise` grid spacings."""
     h = 2.0 / n
     V, F = grid(n, h, origin=(-1.0, -1.0))
@@ -54,7 +60,7 @@ def height_field(n=24, seed=1, noise=0.2):
     return Mesh(V, F), n + 1
 
 
-def icosphere(level):
+def icosphere(level: int) -> Mesh:
     """Unit icosphere refined ``level`` times (vertices projected onto the sphere), as a Mesh."""
     g = (1 + 5**0.5) / 2
     V = [(-1, g, 0), (1, g, 0), (-1, -g, 0), (1, -g, 0), (0, -1, g), (0, 1, g), (0, -1, -g), (0, 1, -g),
@@ -64,7 +70,8 @@ def icosphere(level):
          (6, 2, 10), (8, 6, 7), (9, 8, 1)]  # fmt: skip
     V = [np.asarray(v, float) / np.linalg.norm(v) for v in V]
     for _ in range(level):
-        mid, newF = {}, []
+        mid: dict[tuple[int, int], int] = {}
+        newF: list[tuple[int, int, int]] = []
 
         def m(a, b, mid=mid):
             key = (min(a, b), max(a, b))
@@ -81,7 +88,7 @@ def icosphere(level):
     return Mesh(np.array(V), np.array(F))
 
 
-def torus(n_major=24, n_minor=10, R=2.0, r=0.7):
+def torus(n_major: int = 24, n_minor: int = 10, R: float = 2.0, r: float = 0.7) -> Mesh:
     """Torus with ``n_major`` × ``n_minor`` vertices, radii ``R`` and ``r``, as a Mesh."""
     u, w = np.meshgrid(
         np.arange(n_major) * 2 * np.pi / n_major, np.arange(n_minor) * 2 * np.pi / n_minor, indexing="ij"
@@ -100,7 +107,14 @@ def torus(n_major=24, n_minor=10, R=2.0, r=0.7):
     return Mesh(V, np.array(F))
 
 
-def graph_grid(n=21, extent=1.0, height=None, rng=None, jitter=0.0, alternating=False):
+def graph_grid(
+    n: int = 21,
+    extent: float = 1.0,
+    height: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None,
+    rng: np.random.Generator | None = None,
+    jitter: float = 0.0,
+    alternating: bool = False,
+) -> Mesh:
     """An n × n vertex grid over [−extent, extent]², lifted to ``z = height(x, y)`` (flat when None), as a Mesh.
 
     Vertex (i, j) has id ``j * n + i``; cells are split along the (i, j)–(i+1, j+1) diagonal, or in a
@@ -127,7 +141,7 @@ def graph_grid(n=21, extent=1.0, height=None, rng=None, jitter=0.0, alternating=
     return Mesh(np.c_[x, y, z], F)
 
 
-def cubic_height(coeffs):
+def cubic_height(coeffs: Sequence[float]) -> Callable[[Any, Any], Any]:
     """The cubic f(x, y) = Ax² + Bxy + Cy² + Dx³ + Ex²y + Fxy² + Gy³ of the Table 1 surfaces, as a function."""
     A, B, C, D, E, F_, G = coeffs
 
@@ -137,7 +151,7 @@ def cubic_height(coeffs):
     return f
 
 
-def zigzag_path(n=41, start=(2, 11)):
+def zigzag_path(n: int = 41, start: tuple[int, int] = (2, 11)) -> list[int]:
     """Vertex ids of the (h h d d) × 9 zig-zag on a same-diagonal :func:`graph_grid` (h: +x edge, d: diagonal)."""
     i, j = start
     path = [j * n + i]
@@ -149,7 +163,7 @@ def zigzag_path(n=41, start=(2, 11)):
     return path
 
 
-def vertex_curve(mesh, path, closed=False):
+def vertex_curve(mesh: Mesh, path: Sequence[int], closed: bool = False) -> SurfaceCurve:
     """A SurfaceCurve of the vertex points ``path`` (no Dijkstra: consecutive ids must share an edge)."""
     from .surface_curve import SurfaceCurve, SurfacePoint
 

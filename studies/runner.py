@@ -7,6 +7,7 @@ import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from .config import load_study
 from .executors import DaskExecutor, ProcessExecutor, SerialExecutor, make_executor
@@ -103,19 +104,19 @@ def _exclusive_run(path):
 
 
 def run_study(
-    study,
+    study: Any,
     *,
-    store=None,
-    executor="processes",
-    workers=None,
-    dask_address=None,
-    timeout=None,
-    rerun_failed=False,
-    rerun_skipped=False,
-    fresh=False,
-    progress=True,
-    tty=None,
-):
+    store: str | os.PathLike[str] | None = None,
+    executor: Any = "processes",
+    workers: int | None = None,
+    dask_address: str | None = None,
+    timeout: float | None = None,
+    rerun_failed: bool = False,
+    rerun_skipped: bool = False,
+    fresh: bool = False,
+    progress: Any = True,
+    tty: bool | None = None,
+) -> RunSummary:
     """Run the trials of ``study`` that the store does not hold yet.
 
     Parameters

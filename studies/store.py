@@ -34,6 +34,7 @@ import socket
 import sqlite3
 from datetime import datetime, timezone
 from pathlib import Path
+from typing import Any
 
 __all__ = ["ResultsStore", "load_results", "to_pandas", "export_csv", "export_parquet", "default_store_path"]
 
@@ -100,7 +101,7 @@ def _finite(v):
     return None if isinstance(v, float) and not math.isfinite(v) else v
 
 
-def default_store_path(study_name, *, root=None):
+def default_store_path(study_name: str, *, root: str | os.PathLike[str] | None = None) -> Path:
     """``<root or cwd>/results/<study_name>.sqlite``."""
     return Path(root if root is not None else os.getcwd()) / "results" / f"{study_name}.sqlite"
 
@@ -550,7 +551,7 @@ def _open(store):
     return ResultsStore(store, create=False), True
 
 
-def load_results(store):
+def load_results(store: Any) -> list[dict[str, Any]]:
     """The tidy results table of a store: one dict per trial, in plan order.
 
     Parameters
@@ -580,7 +581,7 @@ def load_results(store):
             s.close()
 
 
-def to_pandas(store):
+def to_pandas(store: Any) -> Any:
     """The tidy table of :func:`load_results` as a ``pandas.DataFrame`` (needs pandas)."""
     try:
         import pandas as pd
@@ -598,7 +599,7 @@ def _columns(rows):
     return cols
 
 
-def export_csv(store, path):
+def export_csv(store: Any, path: str | os.PathLike[str]) -> int:
     """Write the tidy table to a CSV file (stdlib ``csv``, ``None`` as an empty field); returns the row
     count."""
     rows = load_results(store)
@@ -613,7 +614,7 @@ def export_csv(store, path):
     return len(rows)
 
 
-def export_parquet(store, path):
+def export_parquet(store: Any, path: str | os.PathLike[str]) -> int:
     """Write the tidy table to a Parquet file with the store's ``meta`` as file metadata (needs pyarrow,
     the ``parquet`` extra). Returns the row count."""
     try:
