@@ -1039,15 +1039,18 @@ def write_calibration_report(
             notes.append("convergence figure skipped: no replayable clean n = 100 rows")
 
     with open(out / "meta.json", "w", encoding="utf-8") as fh:
-        json.dump(
-            {
-                k: (v if isinstance(v, (str, int, float, bool, list, dict, type(None))) else str(v))
-                for k, v in meta.items()
-            },
-            fh,
-            indent=2,
-            sort_keys=True,
-            default=str,
+        from meshlines._json import dumps  # strict JSON: NaN as null
+
+        fh.write(
+            dumps(
+                {
+                    k: (v if isinstance(v, (str, int, float, bool, list, dict, type(None))) else str(v))
+                    for k, v in meta.items()
+                },
+                indent=2,
+                sort_keys=True,
+                default=str,
+            )
         )
 
     title = f"Calibration of the reconstruction: {meta.get('study') or 'results'}"

@@ -294,14 +294,14 @@ def render_panels(
                            transparent=transparent, title=f"{key[0]} · {key[1]}", size=cell_size)  # fmt: skip
 
     titles = {k: panel.get("title") for k, (panel, _) in prepared.items() if panel.get("title")}
-    import json
-
     index = [
         {"file": cells[k].name, "row": str(k[0]), "column": str(k[1]), "title": titles.get(k, ""),
          "note": (notes or {}).get(k, "")}
         for k in cells
     ]  # fmt: skip
-    (cell_dir / "index.json").write_text(json.dumps(index, indent=1, ensure_ascii=False), encoding="utf-8")
+    from meshlines._json import dumps  # strict JSON: NaN as null
+
+    (cell_dir / "index.json").write_text(dumps(index, indent=1, ensure_ascii=False), encoding="utf-8")
     if legend is None:
         seen = {}
         for panel, _prep in prepared.values():

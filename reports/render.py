@@ -552,11 +552,11 @@ def gallery(
             vector_drawing(m, curves, cam, path.with_name(path.stem + "_vector") / stem, formats=vec,
                            transparent=transparent, title=f"t = {k[0]:g}, n = {k[1]}", size=cell_size)  # fmt: skip
 
-    import json
-
     index = [{"file": cells[k].name, "t": k[0], "n": k[1], "title": cell_label(k[0], k[1], items[k], tau)}
              for k in cells]  # fmt: skip
-    (cell_dir / "index.json").write_text(json.dumps(index, indent=1, ensure_ascii=False), encoding="utf-8")
+    from meshlines._json import dumps  # strict JSON: NaN as null
+
+    (cell_dir / "index.json").write_text(dumps(index, indent=1, ensure_ascii=False), encoding="utf-8")
 
     # grid image: rows n, columns t
 

@@ -254,7 +254,7 @@ def to_csv(table, path=None, *, comments=False, sidecar=True):
         w.writerow([_csv_cell(row.get(c)) for c in table.columns])
     text = _write(buf.getvalue(), path)
     if path is not None and sidecar:
-        import json
+        from meshlines._json import dumps
 
         meta = {
             "@context": "http://www.w3.org/ns/csvw",
@@ -264,7 +264,7 @@ def to_csv(table, path=None, *, comments=False, sidecar=True):
             "notes": list(table.notes),
             "tableSchema": {"columns": [{"name": c, "titles": table.label(c)} for c in table.columns]},
         }
-        csv_metadata_path(path).write_text(json.dumps(meta, indent=1, ensure_ascii=False) + "\n", "utf-8")
+        csv_metadata_path(path).write_text(dumps(meta, indent=1, ensure_ascii=False) + "\n", "utf-8")
     return text
 
 
