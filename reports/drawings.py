@@ -52,7 +52,7 @@ LINE_COLORS = {
     "crease": "#444444",
     "demarcating": "#2ca02c",
     "suggestive_contour": "#555555",
-    "suggestive_highlight": "#bbbbbb",
+    "suggestive_highlight": "#b8860b",
     "apparent_ridge": "#8c564b",
     "isophote": "#7f7f7f",
     "photic_extremum": "#9467bd",

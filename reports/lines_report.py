@@ -24,7 +24,18 @@ from pathlib import Path
 
 from ._rows import dataset_of, get_field, is_ok, method_name, method_of, to_float
 
-__all__ = ["lines_gallery", "build_feature_lines"]
+__all__ = [
+    "lines_gallery",
+    "real_scan_gallery",
+    "build_feature_lines",
+    "REAL_GALLERY_MESHES",
+    "REAL_GALLERY_VIEWS",
+]
+
+#: The shared real meshes of the real-scan gallery (catalogue names; absent ones are left out).
+REAL_GALLERY_MESHES = ("bunny", "cow", "brain", "aneurysm", "jigsaw_femur")
+#: Its two views: directions towards the camera (fitted to each mesh, perspective 30°).
+REAL_GALLERY_VIEWS = ((0.3, 0.2, 1.0), (-0.8, 0.45, 0.6))
 
 _LABELS = {
     "ref_f1": "F1 vs ref",
@@ -102,6 +113,158 @@ def lines_gallery(cells, path, *, caption="", title="Feature lines", cell_size=(
         title=title,
     )  # fmt: skip
     return path
+
+
+def _stamp_no_lines(png):
+    """Write "no lines" across a cell image (an empty line set over its shaded surface)."""
+    import matplotlib.image as mpimg
+
+    from .plots import _mpl
+
+    img = mpimg.imread(png)
+    Figure, FigureCanvasAgg = _mpl()
+    h, w = img.shape[:2]
+    fig = Figure(figsize=(w / 100, h / 100), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes([0, 0, 1, 1])
+    ax.imshow(img)
+    ax.set_axis_off()
+    ax.text(0.5, 0.5, "no lines", ha="center", va="center", fontsize=max(8, w // 16), color="#c0392b",
+            weight="bold", transform=ax.transAxes)  # fmt: skip
+    fig.savefig(png, dpi=100)
+
+
+def real_scan_gallery(
+    path,
+    *,
+    caption="",
+    title="Feature lines on real scans: default parameters, hidden lines removed",
+    meshes=REAL_GALLERY_MESHES,
+    views=REAL_GALLERY_VIEWS,
+    methods=None,
+    cell_size=(256, 256),
+    root=None,
+):
+    """Every line method with its defaults on the shared real meshes from two views (rows methods, columns
+    mesh × view), hidden lines removed, with a colour legend and "no lines" on empty cells.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The grid PNG; the cells go to ``<stem>_cells/``.
+    caption, title : str, optional
+    meshes : sequence of str, optional
+        Catalogue names (:func:`meshlines.datasets_gen.real_mesh_catalogue`); absent files are skipped.
+    views : sequence of (3,) sequence of float, optional
+        Directions towards the camera.
+    methods : sequence of str, optional
+        Registered line entries (default: all of ``registry.available("lines")``).
+    cell_size : (int, int), optional
+    root : str or os.PathLike, optional
+        Folder of the meshes (default ``MESHLINES_SHARED_MESHES`` or ``../shared/meshes``).
+
+    Returns
+    -------
+    dict or None
+        ``{(method, column): segments}`` (None for a failed cell), or None when no mesh is available.
+
+    Notes
+    -----
+    Each cell is a PNG over the shaded surface (:func:`~meshlines.reports.drawings.drawing_png`, hidden lines
+    removed by ray casting, strokes weighted by the strength quantiles); the note under it gives the number
+    of segments extracted. The legend lists the colour of every line family drawn.
+    """
+    import meshlines.methods  # noqa: F401  (registers the line entries)
+    from meshlines import registry
+    from meshlines.camera import entry_keywords
+    from meshlines.studies import SkipTrial, build_dataset
+
+    from .drawings import LINE_COLORS, _colors, drawing_png, line_family
+    from .panels import compose_grid
+
+    names = list(methods) if methods is not None else registry.available("lines")
+    path = Path(path)
+    cell_dir = path.with_name(path.stem + "_cells")
+    cell_dir.mkdir(parents=True, exist_ok=True)
+    problems = {}
+    for name in meshes:
+        try:
+            problems[name] = [
+                build_dataset("line_real_mesh", {"mesh": name, "view": list(v), "root": root}, rng=0)
+                for v in views
+            ]
+        except SkipTrial:
+            continue
+    if not problems:
+        return None
+    cols, images, notes, counts, families = [], {}, {}, {}, {}
+    short = {"jigsaw_femur": "femur"}
+    for name, probs in problems.items():
+        for k, prob in enumerate(probs):
+            col = f"{short.get(name, name)} {k + 1}"
+            cols.append(col)
+            from meshlines.camera import Camera
+
+            cam = Camera.from_dict(prob.info["camera"]).with_size(*cell_size)
+            for m in names:
+                entry = registry.get(m)
+                key = (m, col)
+                try:
+                    if entry.skip(mesh=prob.mesh)[0]:
+                        raise RuntimeError(entry.skip(mesh=prob.mesh)[1])
+                    lines = entry.run(prob.mesh, **entry.check_params(entry_keywords(entry, cam)))
+                    to_ls = getattr(lines, "to_lineset", None)
+                    lines = to_ls() if callable(to_ls) else lines
+                    png = cell_dir / f"{_slug(m)}__{_slug(col)}.png"
+                    drawing_png(prob.mesh, [lines], cam, png)
+                    if not len(lines):
+                        _stamp_no_lines(png)
+                    images[key] = png
+                    counts[key] = len(lines)
+                    notes[key] = f"{len(lines):,} seg." if len(lines) else "no lines"
+                    for t, n in enumerate(lines.type_names):
+                        if (lines.types == t).any():
+                            families.setdefault(line_family(n), n)
+                except Exception as e:  # one failing cell must not cost the gallery
+                    images[key], counts[key], notes[key] = None, None, f"failed: {type(e).__name__}"
+    cols_of = _colors(list(families.values()), None)
+    legend = [(fam, cols_of[n]) for fam, n in families.items()]
+    legend = legend or [(k, v) for k, v in LINE_COLORS.items()]
+
+    def wrap(label):
+        return str(label).replace("_", "\n")
+
+    compose_grid(
+        {(wrap(r), c): v for (r, c), v in images.items()}, [wrap(r) for r in names], cols, path,
+        cell_size=cell_size, caption=caption, title=title,
+        notes={(wrap(r), c): t for (r, c), t in notes.items()},
+    )  # fmt: skip
+    _add_legend(path, legend)
+    return counts
+
+
+def _add_legend(png, entries, per_row=6):
+    """Put a colour key of several rows above the grid image ``png`` (in place)."""
+    import matplotlib.image as mpimg
+    from matplotlib.lines import Line2D
+
+    from .plots import _mpl
+
+    img = mpimg.imread(png)
+    h, w = img.shape[:2]
+    dpi = 200
+    rows = -(-len(entries) // per_row)
+    extra = int(dpi * (0.16 * rows + 0.1))
+    Figure, FigureCanvasAgg = _mpl()
+    fig = Figure(figsize=(w / dpi, (h + extra) / dpi), dpi=dpi)
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes([0, 0, 1, h / (h + extra)])
+    ax.imshow(img)
+    ax.set_axis_off()
+    handles = [Line2D([0], [0], color=c, lw=3) for _, c in entries]
+    fig.legend(handles, [lab for lab, _ in entries], loc="upper center", bbox_to_anchor=(0.5, 1.0),
+               ncol=per_row, fontsize=6, frameon=False, title="line colours", title_fontsize=6)  # fmt: skip
+    fig.savefig(png, dpi=dpi)
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -228,6 +391,18 @@ def build_feature_lines(rows, ctx):
         )
     except RuntimeError as e:
         ctx.notes.append(f"lines gallery skipped: off-screen rendering failed ({e})")
+    if any(
+        _dataset_params(r).get("mesh") for r in ok
+    ):  # the study ran on the real meshes: the real-scan gallery
+        try:
+            ctx.add_figure(
+                "lines-real-gallery",
+                real_scan_gallery,
+                what="every line method with its default parameters; bunny, cow, brain, aneurysm, femur from two "
+                "views; hidden lines removed; segment counts under the cells",
+            )
+        except RuntimeError as e:
+            ctx.notes.append(f"real-scan gallery skipped: off-screen rendering failed ({e})")
 
 
 def _finite(v):
