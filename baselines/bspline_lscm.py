@@ -10,10 +10,17 @@ which this module implements step by step:
    characteristic 1). Otherwise the faces touching the ``rings``-ring of the curve's vertices, with every
    complementary region except the largest added back (this fills holes, and turns the band around a closed
    curve into a disk); grown ring by ring until the patch is a manifold disk, else ``ValueError``.
+   A curve without a disk patch is refused with the likely cause: a closed loop that does not separate the
+   surface winds around a handle; one that separates it but overlaps itself needs to be drawn simple.
 2. **LSCM** with libigl (``igl.lscm``), pinning ``b`` = two boundary vertices far apart (a double sweep of
    farthest points along the boundary loop, started at the boundary vertex farthest from the boundary
    centroid, so the choice does not depend on vertex numbering) to ``bc`` = (0, 0) and (d, 0), d their 3D
-   distance, so the parameter domain has roughly the surface's scale.
+   distance, so the parameter domain has roughly the surface's scale. LSCM can fold the map (flipped uv
+   triangles, where a straight uv segment maps to a zig-zag on the surface). With ``uv_map="auto"``
+   (default) such a patch gets a flip-free map instead: Tutte's embedding refined by libigl's SLIM
+   (:func:`slim_uv`); ``info`` reports ``uv_map``, ``uv_flipped`` and ``uv_flipped_lscm``. When no flip-free
+   start exists (Tutte's map of a long tubular patch underflows), LSCM is kept and the result is marked
+   ``status = "degraded"``.
 3. **Projection** of the curve points to uv (vertex → its uv, edge and face points → the same barycentric
    combination).
 4. **Fit.** Parameters u_j by chord length in uv (``parameterization``), normalised to [0, 1]. Cubic
@@ -32,12 +39,23 @@ which this module implements step by step:
    uv polyline with the uv mesh edges as edge (or vertex) points. Since the uv map is affine on each
    triangle, these are surface points of the 3D mesh with the same edge parameters, and the adjacency
    invariant carries over. **Samples outside the uv domain are clamped** to the closest point of the
-   patch boundary; ``info["n_clamped"]`` counts them.
+   patch boundary; ``info["n_clamped"]`` counts them and the result is ``info["status"] = "degraded"`` with
+   ``info["status_reason"]`` saying so (the curve follows the patch boundary there). Every result is
+   cleaned of zero-width hairpins and sub-tolerance segments (:mod:`meshlines.curve_cleanup`), and so is the
+   input before the fit (a retraced spur of a Dijkstra curve carries no shape).
 6. **Matched mode** (``match_distance=d*``): one scalar, a common factor s on both weights (``match_knob=
    "scale"``, default: α = s·a·M, β = s·b·M) or on β alone (``"beta"``), is tuned on log10 s so that the
-   Hausdorff distance between the initial and the mapped-back curve equals d* within ``match_rtol``:
-   geometric bracketing (steps of 10²), then nlopt's ``LN_BOBYQA`` on the bracket minimising
-   (ln(d/d*))², then bisection on the bracket if BOBYQA stops short.
+   Hausdorff distance (``match_measure="hausdorff"``) or the mean distance (``"mean"``) between the initial
+   and the mapped-back curve equals d* within ``match_rtol``: geometric bracketing (steps of 10², stopping
+   on a plateau), then nlopt's ``LN_BOBYQA`` on the bracket next to the closest fit (the distance need not
+   be monotone in s) minimising (ln(d/d*))², then bisection if BOBYQA stops short. Unless ``n_control`` is
+   given, the number of control points is chosen too: doubled (up to M/2) when even the weakest weights
+   stay further than d*, halved when even the strongest stay closer, raised by a quarter when d jumps
+   across d*. The search compares KD-tree sampled distances; the fit returned is measured with the metric.
+   A target out of reach returns the closest fit with ``matched = False``, a ``match_status`` saying why,
+   and ``status = "degraded"``. A singular normal system (too few data per knot span) is never refused:
+   the smallest length + curvature ridge that brings its condition below 1e12 is added
+   (``info["regularised"]``).
 
 Hyper-parameters ([DERIVED]: the source gives none): a = 1e-5, b = 1e-7, m = M/4 (see the ``defaults``
 of :class:`BSplineLSCM`). Measured [CHECKED] on 40 × 40 cubic height fields with parametric noise of 0.2
@@ -534,9 +552,11 @@ class BSplineLSCMFitter:
             ``info`` holds ``M``, ``m``, ``a``, ``b``, ``alpha``, ``beta`` (the weights finally used),
             ``distance`` (Hausdorff distance to the initial curve; outside matched mode it is computed on
             first access), ``n_samples``, ``n_clamped``, ``patch_faces``, ``patch_rings``, ``whole_mesh``,
-            ``patch_filled``, ``uv_flipped``, ``trace`` (walk statistics), ``setup_seconds``; in matched
-            mode also ``target``, ``rel_error``, ``scale``, ``iterations`` (fits evaluated),
-            ``match_stages`` (fits per stage) and ``converged``.
+            ``patch_filled``, ``uv_map``, ``uv_flipped``, ``uv_flipped_lscm``, ``regularised``, ``trace``
+            (walk statistics), ``input_cleanup`` and ``cleanup`` (hairpins removed), ``status`` (``"ok"`` or
+            ``"degraded"``) and ``status_reason``, ``setup_seconds``; in matched mode also ``target``,
+            ``match_measure``, ``rel_error``, ``scale``, ``iterations`` (fits evaluated), ``match_stages``
+            (fits per stage), ``n_control_tried``, ``matched`` (= ``converged``) and ``match_status``.
         """
         tic = time.perf_counter()
         mesh = self.mesh
