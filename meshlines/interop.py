@@ -2,7 +2,8 @@
 
 The conversions keep the data exactly: ``Mesh.from_pyvista(mesh.to_pyvista())`` and the trimesh round trip
 give back bit-identical ``V`` (float64) and ``F`` (int64), in the same order and orientation (trimesh objects
-are made with ``process=False``, so nothing is merged or reordered). The thin classmethods
+are made with ``process=False``, so nothing is merged or reordered); ``Mesh(polydata)`` and
+``Mesh(trimesh_obj)`` accept such an object as the one argument (:func:`surface_arrays`). The thin classmethods
 :meth:`meshlines.Mesh.from_pyvista`, :meth:`~meshlines.Mesh.to_pyvista`, :meth:`~meshlines.Mesh.from_trimesh`
 and :meth:`~meshlines.Mesh.to_trimesh` call these functions; :meth:`meshlines.SurfaceCurve.to_pyvista` and
 :meth:`meshlines.lines.LineSet.to_pyvista` give polylines. Each optional package is imported on first use;
@@ -43,6 +44,7 @@ __all__ = [
     "read_with_meshio",
     "meshio_extensions",
     "input_hint",
+    "surface_arrays",
 ]
 
 _INTEROP = "install the 'interop' extra: pip install 'meshlines[interop]'"
@@ -104,6 +106,11 @@ def from_pyvista(data: Any, **mesh_kwargs: Any) -> Mesh:
     """
     from .mesh import Mesh
 
+    V, F = _pyvista_arrays(data)
+    return Mesh(V, F, **mesh_kwargs)
+
+
+def _pyvista_arrays(data):
     pv = _pyvista()
     if isinstance(data, pv.PolyData):
         if data.n_faces == 0:
@@ -124,8 +131,26 @@ def from_pyvista(data: Any, **mesh_kwargs: Any) -> Mesh:
         F = np.asarray(data.cells_dict[int(pv.CellType.TRIANGLE)], dtype=np.int64)
     else:
         raise TypeError(f"data: expected a pyvista PolyData or UnstructuredGrid, got {type(data).__name__}")
-    V = np.asarray(data.points, dtype=np.float64)
-    return Mesh(V, F, **mesh_kwargs)
+    return np.asarray(data.points, dtype=np.float64), F
+
+
+def surface_arrays(obj: Any) -> tuple[np.ndarray, np.ndarray]:
+    """``(V, F)`` of a pyvista or trimesh surface, for ``Mesh(obj)`` given one object instead of two arrays.
+
+    Raises
+    ------
+    TypeError
+        If ``obj`` is neither (the faces are then a required argument).
+    """
+    module = type(obj).__module__.split(".")[0]
+    if module in ("pyvista", "vtkmodules"):
+        return _pyvista_arrays(obj)
+    if module == "trimesh":
+        return _trimesh_arrays(obj)
+    raise TypeError(
+        f"F: the faces are required unless the first argument is a pyvista or trimesh surface; got V of type "
+        f"{type(obj).__name__} and no F"
+    )
 
 
 def to_pyvista(mesh: Mesh) -> Any:
@@ -145,6 +170,11 @@ def from_trimesh(obj: Any, **mesh_kwargs: Any) -> Mesh:
     """
     from .mesh import Mesh
 
+    V, F = _trimesh_arrays(obj)
+    return Mesh(V, F, **mesh_kwargs)
+
+
+def _trimesh_arrays(obj):
     tm = _trimesh()
     if isinstance(obj, tm.Scene):
         geoms = list(obj.geometry.values())
@@ -155,9 +185,7 @@ def from_trimesh(obj: Any, **mesh_kwargs: Any) -> Mesh:
         obj = geoms[0]
     if not isinstance(obj, tm.Trimesh):
         raise TypeError(f"obj: expected a trimesh.Trimesh, got {type(obj).__name__}")
-    V = np.asarray(obj.vertices, dtype=np.float64)
-    F = np.asarray(obj.faces, dtype=np.int64)
-    return Mesh(V, F, **mesh_kwargs)
+    return np.asarray(obj.vertices, dtype=np.float64), np.asarray(obj.faces, dtype=np.int64)
 
 
 def to_trimesh(mesh: Mesh) -> Any:

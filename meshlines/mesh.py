@@ -147,7 +147,8 @@ class Mesh:
     Parameters
     ----------
     V : (n, 3) array_like of float
-        Vertex positions; converted to float64 and copied.
+        Vertex positions; converted to float64 and copied. A pyvista ``PolyData`` or a ``trimesh.Trimesh``
+        given alone (no ``F``) is taken apart as by :meth:`from_pyvista` / :meth:`from_trimesh`.
     F : (m, 3) array_like of int
         Triangles as vertex indices into ``V``; converted to int64 and copied.
     allow_degenerate : bool, optional
@@ -187,12 +188,16 @@ class Mesh:
     def __init__(
         self,
         V: ArrayLike,
-        F: ArrayLike,
+        F: ArrayLike | None = None,
         *,
         allow_degenerate: bool = False,
         allow_nonmanifold: bool = False,
         name: str | None = None,
     ) -> None:
+        if F is None:  # Mesh(polydata) or Mesh(trimesh_obj): one surface object instead of (V, F)
+            from .interop import surface_arrays
+
+            V, F = surface_arrays(V)
         try:
             V, F = check_mesh_arrays(V, F, name=name or "mesh")
         except (TypeError, ValueError) as e:

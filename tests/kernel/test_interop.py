@@ -60,6 +60,7 @@ def test_trimesh_round_trip_is_bit_identical():
     obj = m.to_trimesh()
     assert isinstance(obj, tm.Trimesh)
     _identical(m, Mesh.from_trimesh(obj))
+    _identical(m, Mesh(obj))  # Mesh(trimesh_obj) works too
     # a trimesh-made surface, through meshlines and back
     ico = tm.creation.icosphere(subdivisions=2)
     back = Mesh.from_trimesh(ico).to_trimesh()
@@ -143,8 +144,12 @@ def test_foreign_layouts_get_a_hint():
     with pytest.raises(ValueError, match=r"reshape\(-1, 3\)"):
         Mesh(m.V, m.F.ravel())
     pv = pytest.importorskip("pyvista", reason="pyvista is not installed (the 'render' extra)")
+    # one surface object instead of (V, F) is taken apart; anything else without F says what is missing
+    _identical(m, Mesh(m.to_pyvista()))
+    with pytest.raises(TypeError, match="F: the faces are required"):
+        Mesh(m.V)
     with pytest.raises((TypeError, ValueError), match="Mesh.from_pyvista"):
-        Mesh(m.to_pyvista(), None)
+        Mesh(m.to_pyvista(), m.F)
     # the hint does not change valid input
     assert Mesh(m.V, flat.reshape(-1, 4)[:, 1:]).n_faces == m.n_faces
     assert pv is not None
