@@ -245,7 +245,10 @@ def dijkstra_curve(
             stacklevel=2,
         )
     if len(path) < need or (not closed and len(path) < 3):
-        raise ValueError(f"control_vertices: the joined path has only {len(path)} points; need at least 3")
+        why = " after pruning its retraced legs (hairpins='keep' keeps them)" if pruned else ""
+        raise ValueError(
+            f"control_vertices: the joined path has only {len(path)} points{why}; need at least 3"
+        )
     curve = SurfaceCurve(
         mesh, [SurfacePoint.vertex(v) for v in path], closed=closed, picks=sorted(k for _, k in picks)
     )
