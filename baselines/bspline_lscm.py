@@ -49,7 +49,7 @@ which this module implements step by step:
    and the mapped-back curve equals d* within ``match_rtol``: geometric bracketing (steps of 10², stopping
    on a plateau), then nlopt's ``LN_BOBYQA`` on the bracket next to the closest fit (the distance need not
    be monotone in s) minimising (ln(d/d*))², then bisection if BOBYQA stops short. Unless ``n_control`` is
-   given, the number of control points is chosen too: doubled (up to M/2) when even the weakest weights
+   given, the number of control points is chosen too: doubled (up to M) when even the weakest weights
    stay further than d*, halved when even the strongest stay closer, raised by a quarter when d jumps
    across d*. The search compares KD-tree sampled distances; the fit returned is measured with the metric.
    A target out of reach returns the closest fit with ``matched = False``, a ``match_status`` saying why,
@@ -692,7 +692,7 @@ class BSplineLSCMFitter:
         # the number of control points is chosen too unless the caller fixed it: more when even the weakest
         # regularisation stays further than the target, fewer when the strongest stays closer, another one
         # when the distance jumps across the target
-        m_max = max(4, M // 2)  # at most one control point per two data points (well posed)
+        m_max = max(4, M)  # up to one control point per data point (a zig-zag needs them; the ridge keeps it posed)
         tried, stages = [], {"bracket": 0, "bobyqa": 0, "bisection": 0}
         m_cur = n_control
         while True:
