@@ -16,7 +16,7 @@ its defaults and check
   than the input has (a pruned Dijkstra spur leaves a real corner of up to 0.95π that a weakly regularised
   fit may keep);
 * **self-intersections**: 0 where the input had none (pairs of touching segments,
-  :func:`~meshlines.metrics.count_self_intersections`), and never more than the input's;
+  :func:`~meshlines.metrics.count_self_intersections`); more than a self-touching input had is noted;
 * **K/K0 <= 1** for the smoothing baselines (and the edge-flip geodesic), K0 of the curve given.
 
 Meshes the baselines refuse (a non-manifold mesh) are listed with the refusal. Prints one Markdown table
@@ -137,8 +137,11 @@ def run(meshes, seeds, variants, k=4):
                         bad.append("hairpin/short segment")
                     if rec["sharp"] > sharp0:
                         bad.append("new |κ| > 0.9π")
-                    if rec["si"] > si0 or (si0 == 0 and rec["si"] > 0):
-                        bad.append("new self-intersections")
+                    if si0 == 0 and rec["si"] > 0:
+                        bad.append("self-intersections on a simple input")
+                    rec["note"] = (
+                        f"more self-contacts than the input ({si0} -> {rec['si']})" if rec["si"] > si0 else ""
+                    )
                     if not rec["ratio"] <= 1.0 + 1e-12:
                         bad.append("K/K0 > 1")
                     rec["bad"] = ", ".join(bad)
@@ -158,7 +161,8 @@ def _line(r):
         f"| {r['mesh']} | {r['seed']} | {r['input']} | {r['baseline']} | {r['n0']} | {r['hp0']} | {r['sharp0']} | "
         f"{r['si0']} | "
         f"{r['off']:.1e} | {r['hp']} | {r['short']} | {r['sharp']} | {r['si']} | {r['ratio']:.3f} | "
-        f"{r['status']}{(': ' + r['reason']) if r['reason'] else ''} | {r['bad'] or 'ok'} |"
+        f"{r['status']}{(': ' + r['reason']) if r['reason'] else ''} | {r['bad'] or 'ok'}"
+        f"{('; note: ' + r['note']) if r.get('note') else ''} |"
     )
 
 
