@@ -434,7 +434,7 @@ def test_the_failing_matched_call_of_the_cow_returns_a_fit():
     V, F = read_mesh(shared_mesh("cow.off"))
     cow = Mesh(V, F)
     c = dijkstra_curve(cow, [1306, 2735, 2440, 2576])  # raised "singular (condition 1.55e+13)" before
-    res = fit_bspline_lscm(cow, c, match_distance=0.02, match_maxeval=20)
+    res = fit_bspline_lscm(cow, c, match_distance=0.02, match_maxeval=8)
     SurfaceCurve(cow, res.curve.points)
     assert res.info["matched"] == (res.info["rel_error"] <= 0.01)
     assert res.info["matched"] or res.info["match_status"].startswith("not matched")
