@@ -138,6 +138,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -276,20 +277,20 @@ class SmoothingResult:
     K: float
     desired_total: float
     history: list = field(default_factory=list)
-    origins: np.ndarray = None
-    radii: np.ndarray = None
+    origins: np.ndarray | None = None
+    radii: np.ndarray | None = None
     max_local_increase: float = 0.0
     params: dict = field(default_factory=dict)
     seconds: float = 0.0
-    fixed: np.ndarray = None
+    fixed: np.ndarray | None = None
 
     @property
-    def ratio(self):
+    def ratio(self) -> float:
         """K / K0 (NaN when K0 = 0)."""
         return self.K / self.K0 if self.K0 > 0 else float("nan")
 
     @property
-    def geodesic_gap(self):
+    def geodesic_gap(self) -> Any:
         """Local-optimality certificate of the result as a geodesic with its fixed points held
         (:func:`meshlines.metrics.geodesic_gap`): ``.gap`` in radians (0 = locally shortest), ``.worst``,
         ``.certified`` (gap ≤ 1e-6 rad). Meaningful for t = 0, τ = 0."""
@@ -326,10 +327,10 @@ class CurveSmoother:
     True
     """
 
-    def __init__(self, mesh):
+    def __init__(self, mesh: Mesh) -> None:
         mesh = require_manifold(mesh, what="the smoothing method")
         self.mesh = mesh
-        self._radius_cache = {}
+        self._radius_cache: dict[Any, Any] = {}
         self._tables = None
         self._sleeve_tables = None
         self._reported = [0]
@@ -342,29 +343,29 @@ class CurveSmoother:
     # public entry point
     def smooth(
         self,
-        curve,
+        curve: SurfaceCurve | Sequence[int],
         *,
-        t=0.1,
-        tau=0.1,
-        iterations=20,
-        rings=2,
-        closed=False,
-        desired="per_point",
-        tau_mode="curvature",
-        step="bounded",
-        damping=0.07,
-        max_step=0.015,
-        region="rollback",
-        order="sequential",
-        target_band="tau",
-        safeguard_tol=0.05,
-        growth_tol=1e-3,
-        lemma2_shortcut=True,
-        patience=3,
-        straighten="none",
-        pinned=None,
-        callback=None,
-    ):
+        t: float = 0.1,
+        tau: float = 0.1,
+        iterations: int = 20,
+        rings: int | None = 2,
+        closed: bool = False,
+        desired: str = "per_point",
+        tau_mode: str = "curvature",
+        step: str = "bounded",
+        damping: float = 0.07,
+        max_step: float = 0.015,
+        region: str = "rollback",
+        order: str = "sequential",
+        target_band: str = "tau",
+        safeguard_tol: float = 0.05,
+        growth_tol: float = 1e-3,
+        lemma2_shortcut: bool = True,
+        patience: int = 3,
+        straighten: str = "none",
+        pinned: str | Sequence[int] | None = None,
+        callback: Callable[..., Any] | None = None,
+    ) -> SmoothingResult:
         """Smooth ``curve`` (a :class:`SurfaceCurve`, or control vertex ids joined by Dijkstra paths).
 
         Parameters
@@ -566,7 +567,7 @@ class CurveSmoother:
         for sp, r in zip(todo, radii.tolist()):
             self._radius_cache[(sp, rings)] = r
 
-    def allowable_radius(self, sp, rings):
+    def allowable_radius(self, sp: SurfacePoint, rings: int | None) -> float:
         """computeAllowableRegion for one initial point: max distance to the vertices of its k-ring."""
         if rings is None:
             return math.inf
@@ -611,7 +612,7 @@ def _check_pinned(pinned, curve):
     return tuple(sorted(set(idx)))
 
 
-def smooth_curve(mesh, curve, **params):
+def smooth_curve(mesh: Mesh, curve: SurfaceCurve | Sequence[int], **params: Any) -> SmoothingResult:
     """Smooth a surface curve with the method of Lawonn et al. (2014) in one call.
 
     Builds a :class:`CurveSmoother` for ``mesh`` and calls :meth:`CurveSmoother.smooth`; see there for the

@@ -33,6 +33,7 @@ TYPED = {
     "meshlines.cli": ["main", "build_parser", "register_subcommand", "echo", "note", "verbosity",
                       "trial_exit_status"],
     "meshlines.datasets_gen.catalogue": None,
+    "meshlines.methods": ["smooth_curve", "CurveSmoother", "SmoothingResult"],
     "meshlines.studies": ["run_study", "load_results", "to_pandas", "export_csv", "export_parquet",
                           "default_store_path"],
 }  # fmt: skip
