@@ -295,7 +295,7 @@ def _run_status(args):
     lines = [f"study        {meta.get('study')}", f"store        {path}"]
     if study is not None:
         planned = {t.key for t in study.trials()}
-        done = sum(1 for k in planned if statuses.get(k) in ("ok", "skipped"))
+        done = sum(1 for k in planned if statuses.get(k) == "ok")  # skipped trials run again next time
         lines.append(f"planned      {len(planned)} trials, {done} done, {len(planned) - done} to run")
         extra = len(set(statuses) - planned)
         if extra:

@@ -88,6 +88,7 @@ def test_skipped_trials_exit_4_then_rerun_by_themselves_once_the_meshes_are_ther
         assert needle in row["error"], row["error"]
     status, out, _ = _run(capsys, "study", "status", str(toml), "--store", str(store))
     assert status == 0 and "skipped      1" in out and str(no_env / "meshes") in out
+    assert "planned      1 trials, 0 done, 1 to run" in out  # a skipped trial is still to run
 
     # the meshes appear in ./meshes: the next plain run (no --rerun-skipped) runs the trial
     _small_mesh(no_env / "meshes")
