@@ -82,7 +82,8 @@ _LITERAL = re.compile(r"(``.+?``|:[\w:.-]+:`[^`]*`|`[^`]*`_*)")
 def _escape_bars(app, what, name, obj, options, lines):
     for i, line in enumerate(lines):
         stripped = line.lstrip()
-        if "|" not in line or stripped.startswith(("|", "+")):  # line blocks and grid tables stay
+        # line blocks and table rows start with "| ", grid-table borders with "+-" or "+="
+        if "|" not in line or stripped.startswith(("| ", "+-", "+=")) or stripped == "|":
             continue
         parts = _LITERAL.split(line)
         lines[i] = "".join(p if k % 2 else p.replace("|", r"\|") for k, p in enumerate(parts))

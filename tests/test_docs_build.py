@@ -55,6 +55,24 @@ def test_cited_sections_exist():
     assert not missing, f"citations of sections that do not exist: {missing[:20]}"
 
 
+def test_api_pages_cover_public_modules():
+    """Every public kernel module and every role subpackage has an API page entry."""
+    documented = set()
+    for page in (DOCS / "api").glob("*.rst"):
+        documented |= set(re.findall(r"\.\. automodule:: ([\w.]+)", page.read_text(encoding="utf-8")))
+    kernel = {
+        f"meshlines.{p.stem}"
+        for p in (ROOT / "meshlines").glob("*.py")
+        if not p.stem.startswith("_") and p.stem not in {"cli"}  # cli: the command line, see --help
+    }
+    roles = {
+        f"meshlines.{r}" for r in ("methods", "baselines", "metrics", "datasets_gen", "studies", "reports")
+    }
+    assert not (kernel | roles) - documented, (
+        f"modules without an API page: {sorted((kernel | roles) - documented)}"
+    )
+
+
 def test_citation_pattern_reads_ranges_and_lists():
     text = (
         "see ``docs/method.md`` §2.3(b)–(d) and docs/feature-lines.md §4.4 and §4.9, docs/method.md §3.2–3.3"
