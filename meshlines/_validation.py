@@ -33,10 +33,11 @@ class MeshError(ValueError):
         self.elements = [] if elements is None else list(elements)
 
 
-def check_vertices(V, *, name="V"):
-    """Return ``V`` as a new C-contiguous ``(n, 3)`` float64 array, or raise naming ``name``."""
+def check_vertices(V, *, name="V", copy=True):
+    """Return ``V`` as a new C-contiguous ``(n, 3)`` float64 array, or raise naming ``name``; with
+    ``copy=False`` a C-contiguous float64 array is used as it is (the caller hands it over)."""
     try:
-        arr = np.array(V, dtype=np.float64, copy=True)
+        arr = np.array(V, dtype=np.float64, copy=True if copy else None, order="C")
     except (TypeError, ValueError) as e:
         raise TypeError(f"{name}: cannot convert to a float array ({e})") from e
     if arr.ndim != 2 or arr.shape[1] != 3:
@@ -51,15 +52,16 @@ def check_vertices(V, *, name="V"):
     return np.ascontiguousarray(arr)
 
 
-def check_faces(F, n_vertices, *, name="F"):
-    """Return ``F`` as a new ``(m, 3)`` int64 array with indices in ``[0, n_vertices)``, or raise."""
+def check_faces(F, n_vertices, *, name="F", copy=True):
+    """Return ``F`` as a new ``(m, 3)`` int64 array with indices in ``[0, n_vertices)``, or raise; with
+    ``copy=False`` a C-contiguous int64 array is used as it is."""
     arr = np.asarray(F)
     if arr.dtype.kind == "f":
         if not np.all(np.isfinite(arr)) or np.any(arr != np.round(arr)):
             raise TypeError(f"{name}: face indices must be integers, got non-integral floats")
     elif arr.dtype.kind not in "iu":
         raise TypeError(f"{name}: face indices must be integers, got dtype {arr.dtype}")
-    arr = np.array(arr, dtype=np.int64, copy=True)
+    arr = np.array(arr, dtype=np.int64, copy=True if copy else None, order="C")
     if arr.ndim != 2 or arr.shape[1] != 3:
         raise ValueError(f"{name}: expected shape (m, 3) of triangle indices, got {arr.shape}")
     if arr.shape[0] == 0:
@@ -71,16 +73,17 @@ def check_faces(F, n_vertices, *, name="F"):
             f"{name}: indices must lie in [0, {n_vertices}), got range [{lo}, {hi}]; "
             f"offending faces {bad[:10].tolist()}"
         )
-    rep = np.flatnonzero((arr[:, 0] == arr[:, 1]) | (arr[:, 1] == arr[:, 2]) | (arr[:, 0] == arr[:, 2]))
+    a, b, c = arr[:, 0], arr[:, 1], arr[:, 2]
+    rep = np.flatnonzero((a == b) | (b == c) | (a == c))
     if rep.size:
         raise ValueError(f"{name}: {rep.size} faces repeat a vertex index, first ids {rep[:10].tolist()}")
     return np.ascontiguousarray(arr)
 
 
-def check_mesh_arrays(V, F, *, name="mesh"):
+def check_mesh_arrays(V, F, *, name="mesh", copy=True):
     """Validate and coerce a ``(V, F)`` pair; messages use ``name.V`` / ``name.F``."""
-    V = check_vertices(V, name=f"{name}.V" if name else "V")
-    F = check_faces(F, V.shape[0], name=f"{name}.F" if name else "F")
+    V = check_vertices(V, name=f"{name}.V" if name else "V", copy=copy)
+    F = check_faces(F, V.shape[0], name=f"{name}.F" if name else "F", copy=copy)
     return V, F
 
 

@@ -321,12 +321,12 @@ def _decode_text(name, data, fmt):
 
 def _fan(conn, sizes):
     """Fan-triangulate polygons given as flat corners ``conn`` and corner counts ``sizes`` (all >= 3)."""
-    conn = np.asarray(conn, dtype=np.int64)
     sizes = np.asarray(sizes, dtype=np.int64)
     if sizes.size == 0:
         return np.empty((0, 3), dtype=np.int64)
-    if np.all(sizes == 3):
-        return conn.reshape(-1, 3).copy()
+    if np.all(sizes == 3):  # triangles: one new int64 array, whatever the integer type read
+        return np.asarray(conn).reshape(-1, 3).astype(np.int64)
+    conn = np.asarray(conn, dtype=np.int64)
     start = np.concatenate(([0], np.cumsum(sizes)[:-1]))
     ntri = sizes - 2
     first = np.concatenate(([0], np.cumsum(ntri)[:-1]))
@@ -794,7 +794,7 @@ def _read_ply(name, data):
         k = int(np.flatnonzero(sizes < 3)[0])
         raise _err(name, f"face {k}: face has {int(sizes[k])} corners (need at least 3)")
     _check_corner_range(name, items, sizes, V.shape[0])
-    return V, _fan(items.astype(np.int64), sizes)
+    return V, _fan(items, sizes)  # _fan makes the int64 array (one copy)
 
 
 def _list_length(value):
@@ -932,11 +932,12 @@ def _ply_binary_element(name, data, pos, endian, el_name, count, props, wanted):
                 for i, p in enumerate(props):
                     if p.name not in wanted:
                         continue
-                    col = arr[f"p{i}"]
+                    col = arr[f"p{i}"]  # views into the file's bytes: the caller makes the one copy
                     if p.count_t is None:
-                        out[p.name] = col.copy()
+                        out[p.name] = col
                     else:
-                        out[p.name] = (col.reshape(-1).copy(), np.full(count, col.shape[1], dtype=np.int64))
+                        k = col.shape[1]  # the same length in every record: a broadcast, not an array
+                        out[p.name] = (col.reshape(-1), np.broadcast_to(np.int64(k), (count,)))
                 return out, pos + count * rec.itemsize
     # general path: walk record by record
     ops = []

@@ -118,19 +118,26 @@ def _stable_argsort(key, limit):
     """
     bits = max(int(key.size - 1).bit_length(), 1)
     if limit <= 2 ** (63 - bits):
-        packed = np.sort((key << bits) | np.arange(key.size))
-        return packed & ((1 << bits) - 1), packed >> bits
+        packed = key << bits
+        packed |= np.arange(key.size)
+        packed.sort()
+        sk = packed >> bits
+        packed &= (1 << bits) - 1  # in place: the order
+        return packed, sk
     order = np.argsort(key, kind="stable")
     return order, key[order]
 
 
 def _has_duplicate_faces(F, n):
     """Whether two faces have the same three vertices (in any order); ``n`` bounds the vertex ids."""
-    sf = np.sort(F, axis=1)
-    if n <= 2_097_151:  # n**3 < 2**63: one int64 key per face
-        fk = (sf[:, 0] * n + sf[:, 1]) * n + sf[:, 2]
+    if n <= 2_097_151:  # n**3 < 2**63: one int64 key per face, built in chunks of faces
+        fk = np.empty(F.shape[0], dtype=np.int64)
+        for a in range(0, F.shape[0], 1 << 20):
+            sf = np.sort(F[a : a + (1 << 20)], axis=1)
+            fk[a : a + sf.shape[0]] = (sf[:, 0] * n + sf[:, 1]) * n + sf[:, 2]
         fk.sort()
         return bool(np.any(fk[1:] == fk[:-1]))
+    sf = np.sort(F, axis=1)
     s3 = sf[np.lexsort((sf[:, 2], sf[:, 1], sf[:, 0]))]
     return bool(np.any((s3[1:] == s3[:-1]).all(axis=1)))
 
@@ -158,6 +165,9 @@ class Mesh:
         neighbourhoods refuse such meshes themselves.
     name : str, optional
         A label used in error messages and reports.
+    copy : bool, optional
+        Copy ``V`` and ``F`` (default). ``False`` hands float64/int64 C-contiguous arrays over to the mesh
+        without a copy (it makes them read-only); :meth:`from_file` does so with the arrays it read.
 
     Raises
     ------
@@ -193,13 +203,14 @@ class Mesh:
         allow_degenerate: bool = False,
         allow_nonmanifold: bool = False,
         name: str | None = None,
+        copy: bool = True,
     ) -> None:
         if F is None:  # Mesh(polydata) or Mesh(trimesh_obj): one surface object instead of (V, F)
             from .interop import surface_arrays
 
             V, F = surface_arrays(V)
         try:
-            V, F = check_mesh_arrays(V, F, name=name or "mesh")
+            V, F = check_mesh_arrays(V, F, name=name or "mesh", copy=copy)
         except (TypeError, ValueError) as e:
             from .interop import input_hint
 
@@ -230,6 +241,7 @@ class Mesh:
         weld = kwargs.pop("weld", None)
         V, F = read_mesh(path, weld=weld)
         kwargs.setdefault("name", Path(path).name)
+        kwargs.setdefault("copy", False)  # the arrays are ours: no second copy of a large mesh
         return cls(V, F, **kwargs)
 
     @classmethod
@@ -398,10 +410,19 @@ class Mesh:
         twin = self._halfedge_twin
         has = twin >= 0
         # successor of corner (f, k): the corner after the twin half-edge (g, j), i.e. (g, j + 1)
-        succ = np.where(has, twin + np.where(twin % 3 == 2, -2, 1), -1)
+        # (built in place: a few corner arrays at a time on large meshes)
+        succ = np.remainder(twin, 3)
+        last = succ == 2
+        np.add(twin, 1, out=succ)
+        succ[last] -= 3
+        del last
+        succ[~has] = -1
         c = np.arange(nc)
         # corner (f, k) starts an open fan iff the half-edge (f, k - 1) entering it has no twin
-        start = ~has[c + np.where(c % 3 == 0, 2, -1)]
+        prev = c - 1
+        prev[0::3] += 3
+        start = ~has[prev]
+        del prev, has
         cv = F.ravel()
         valence = np.bincount(cv, minlength=n)
         n_open = np.bincount(cv[start], minlength=n)
@@ -466,22 +487,29 @@ class Mesh:
         n = self.n_vertices
         a = F.ravel()
         b = F[:, [1, 2, 0]].ravel()
-        lo = np.minimum(a, b)
-        hi = np.maximum(a, b)
-        order, sk = _stable_argsort(lo * n + hi, n * n)
+        # the key min·n + max built in place (peak memory: a few half-edge arrays, not a dozen)
+        key = np.minimum(a, b)
+        key *= n
+        np.maximum(a, b, out=b)
+        key += b
+        del b
+        order, sk = _stable_argsort(key, n * n)
+        del key
         same = sk[1:] == sk[:-1]
         new = np.empty(sk.size, dtype=bool)
         new[0] = True
         np.logical_not(same, out=new[1:])
         inv = np.empty(sk.size, dtype=np.int64)
         inv[order] = np.cumsum(new) - 1
-        first = order[new]
-        edges = np.stack([lo[first], hi[first]], axis=1)
-        twin = np.full(sk.size, -1, dtype=np.int64)
+        ukey = sk[new]
+        del sk
+        edges = np.stack([ukey // n, ukey % n], axis=1)
+        twin = np.full(inv.size, -1, dtype=np.int64)
         p = np.flatnonzero(same)
+        del same
         twin[order[p]] = order[p + 1]
         twin[order[p + 1]] = order[p]
-        return edges, inv, twin, sk[new]
+        return edges, inv, twin, ukey
 
     @cached_property
     def _edge_data(self):
@@ -648,8 +676,12 @@ class Mesh:
     # geometry
     @cached_property
     def edge_lengths(self) -> np.ndarray:
-        E = self.edges
-        return _readonly(np.linalg.norm(self._V[E[:, 1]] - self._V[E[:, 0]], axis=1))
+        E, V = self.edges, self._V
+        out = np.empty(E.shape[0])
+        for a in range(0, E.shape[0], 1 << 20):  # in chunks: the same numbers, bounded temporaries
+            e = E[a : a + (1 << 20)]
+            out[a : a + e.shape[0]] = np.linalg.norm(V[e[:, 1]] - V[e[:, 0]], axis=1)
+        return _readonly(out)
 
     @cached_property
     def mean_edge_length(self) -> float:
@@ -667,20 +699,29 @@ class Mesh:
         V = np.ascontiguousarray(self._V, dtype=np.float64)
         F = np.ascontiguousarray(self._F, dtype=np.int64)
         C, area, N, s, c = _kernels.face_geometry(V, F)
-        return C, area, N, np.arctan2(s, c)
+        del C  # not kept: 24 bytes a face that only the numpy fallback below needs
+        return None, area, N, np.arctan2(s, c, out=s)
 
     @cached_property
     def _face_cross(self):
-        if self._face_geometry is not None:
-            return self._face_geometry[0]
         V, F = self._V, self._F
         return np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
 
     @cached_property
     def face_areas(self) -> np.ndarray:
-        if self._face_geometry is not None:
-            return _readonly(self._face_geometry[1])
-        return _readonly(0.5 * np.linalg.norm(self._face_cross, axis=1))
+        if "_face_geometry" in self.__dict__ or self.n_faces < _COMPILED_FACE_GEOMETRY:
+            if self._face_geometry is not None:
+                return _readonly(self._face_geometry[1])
+            return _readonly(0.5 * np.linalg.norm(self._face_cross, axis=1))
+        # a large mesh whose normals and angles nobody asked for yet (the checks, `info`): the areas alone,
+        # in chunks (8 bytes a face instead of 56), with the numpy code the compiled pass matches
+        V, F = self._V, self._F
+        out = np.empty(F.shape[0])
+        for a in range(0, F.shape[0], 1 << 20):
+            f = F[a : a + (1 << 20)]
+            p0 = V[f[:, 0]]
+            out[a : a + f.shape[0]] = 0.5 * np.linalg.norm(np.cross(V[f[:, 1]] - p0, V[f[:, 2]] - p0), axis=1)
+        return _readonly(out)
 
     @cached_property
     def face_normals(self) -> np.ndarray:
