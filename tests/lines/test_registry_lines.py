@@ -169,6 +169,7 @@ def test_add_your_own_method_example_runs(isolated_registry, monkeypatch, tmp_pa
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    monkeypatch.setattr(sys, "argv", [str(EXAMPLE), "figure.png"])  # the guide saves its figure there
     try:
         ns = runpy.run_path(str(EXAMPLE), run_name="__main__")
     finally:
@@ -176,4 +177,5 @@ def test_add_your_own_method_example_runs(isolated_registry, monkeypatch, tmp_pa
     assert "example_parabolic_lines" in registry.available(role="lines")
     assert "2 polylines" in capsys.readouterr().out
     assert ns["ParabolicLines"].role == "lines"
-    assert not os.listdir(tmp_path)  # the example writes nothing
+    assert os.listdir(tmp_path) == ["figure.png"]  # the figure, and nothing else
+    assert (tmp_path / "figure.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
