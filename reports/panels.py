@@ -122,6 +122,7 @@ def render_panels(
     dpi=None,
     export=True,
     legend=None,
+    stamp=True,
 ):
     """Render a grid of panels and compose them into one PNG.
 
@@ -173,6 +174,9 @@ def render_panels(
         Write the curves of every panel (JSON surface points and VTK) beside the figure.
     legend : list of (str, str), optional
         A colour key ``[(label, colour)]`` under the title (default: from the curve labels present).
+    stamp : bool, optional
+        Print each panel's title (its first two lines) small in the corner of its cell image, so a cell file
+        says what it shows on its own (default).
 
     Returns
     -------
@@ -275,7 +279,10 @@ def render_panels(
         used_names.add(name)
         out = cell_dir / f"{name}.png"
         rad = radii.get(key, radius) * float(panel.get("tube", 1.0))
-        p = _plot(pv, V, F, scene, rad, cam, cell_size, "", bool(panel.get("edges")), None,
+        label = ""
+        if stamp and panel.get("title"):
+            label = " | ".join(str(panel["title"]).replace("\u00a0", " ").split("\n")[:3])
+        p = _plot(pv, V, F, scene, rad, cam, cell_size, label, bool(panel.get("edges")), None,
                   parts=panel.get("parts"))  # fmt: skip
         cells[key] = _shot(p, out, transparent)
         curves = {k: c for k, c in panel["curves"].items() if hasattr(c, "points")}

@@ -319,7 +319,7 @@ def panel_title(row, *, letter=None, head=None, extra=None, width=44):
     --------
     >>> row = {"method_params": {"t": 0.1, "iterations": 20, "tau": 0.1}, "dataset_seed": 7,
     ...        "dataset_params": {"delta": 0.25, "parametric_noise": 0.0}}
-    >>> print(panel_title(row, letter="a", head="no noise"))
+    >>> print(panel_title(row, letter="a", head="no noise").replace("\u00a0", " "))
     (a) no noise
     t = 0.1, n = 20, τ = 10 %, δ = 0.25, γp = 0,
     seed 7
@@ -331,12 +331,12 @@ def panel_title(row, *, letter=None, head=None, extra=None, width=44):
         v = get_field(row, (spec,), None)
         if v is None or v == "":
             continue
-        try:
-            parts.append(f"{label} = {fmt(v)}")
+        try:  # no-break spaces keep "t = 0.5" on one line when the title wraps
+            parts.append(f"{label}\u00a0=\u00a0{fmt(v)}".replace(" ", "\u00a0"))
         except (TypeError, ValueError):
             continue
     if row.get("dataset_seed") is not None:
-        parts.append(f"seed {row.get('dataset_seed')}")
+        parts.append(f"seed\u00a0{row.get('dataset_seed')}")
     first = " ".join(x for x in (f"({letter})" if letter else "", head or "") if x)
     body = textwrap.wrap(", ".join(parts), width=width)
     lines = ([first] if first else []) + body
@@ -355,6 +355,15 @@ def _render(ctx, name, panels, rows, what, *, paper=None, **kwargs):
         for p in panels.values():
             if p is not None:
                 p.setdefault("camera", opts.camera)
+    same = same_curve_panels(panels)
+    if same:
+        ctx.notes.append(
+            f"{name}: these panels show the same curves (their settings give identical results): "
+            + "; ".join(
+                f"{g[0][0]}: " + " = ".join(str(k[1]) if k[0] == g[0][0] else f"{k[0]} {k[1]}" for k in g)
+                for g in same
+            )
+        )
     kwargs.setdefault("cell_size", opts.size)
     ctx.say(f"render  {name} ({sum(p is not None for p in panels.values())} panels)")
     try:
@@ -374,6 +383,27 @@ def _render(ctx, name, panels, rows, what, *, paper=None, **kwargs):
         )
     except RuntimeError as e:
         ctx.notes.append(f"render {name} skipped: off-screen rendering failed ({e})")
+
+
+def same_curve_panels(panels):
+    """Groups (lists of keys) of panels whose curves are identical point for point (and not close-ups or
+    cuts of each other): settings that give the same result, which the report says rather than hides."""
+    import hashlib
+
+    import numpy as np
+
+    groups = {}
+    for key, p in panels.items():
+        if p is None or p.get("focus_points") is not None or p.get("parts") is not None:
+            continue
+        h = hashlib.sha256()
+        for label in sorted(p["curves"]):
+            c = p["curves"][label]
+            P = np.asarray(getattr(c, "positions", c), float)
+            h.update(label.encode() + np.round(P, 12).tobytes())
+        h.update(str(id(p["mesh"])).encode())
+        groups.setdefault(h.hexdigest(), []).append(key)
+    return [g for g in groups.values() if len(g) > 1]
 
 
 def paper_map(figure, reproduced=(), substituted=(), missing=(), note=""):
@@ -1022,8 +1052,10 @@ def _benchmark(rows, ctx):
             if key[1].endswith("cut"):
                 try:
                     grid[key] = _cut_panel(problem, result, r, letter)
+                    reproduced.append(f"({letter}) {key[0]}: cut along the curve")
                 except (ValueError, TypeError) as e:
                     ctx.notes.append(f"{name}: the cut along {key[0]} failed ({e})")
+                    missing.append(f"({letter}) {key[0]}: cut along the curve (the cut failed: {e})")
                 continue
             grid[key] = {"mesh": problem.mesh, "curves": _curves_of(result),
                          "title": panel_title(r, letter=letter, extra=_ratio_note(r, edges=True))}  # fmt: skip
@@ -1047,8 +1079,12 @@ def _benchmark(rows, ctx):
                 [("the paper's curves (not given)", "farthest-point control vertices joined by Dijkstra paths, "
                   "closed (rows …-closed, the paper's layout) and open (extra rows)")],
                 missing,
-                note="Columns are the paper's (a)-(d) / (e)-(h); the extra cut column is the paper's '(c)/(g) "
-                "cut along the curve' for the closed curves.",
+                note="Columns are the paper's (a)-(d) / (e)-(h)"
+                + (
+                    "; the extra cut column is the paper's '(c)/(g) cut along the curve' for the closed curves."
+                    if label == "caption"
+                    else "; the cut panels are in the caption's figure (fig21)."
+                ),
             ),
         )  # fmt: skip
     # close-ups: per curve, the same part (around the initial curve's most jagged point) at every t, so the
@@ -1188,7 +1224,8 @@ def _spline(rows, ctx):
             continue
         ref = smooth.get((dataset_of(r), r.get("dataset_seed"), _cfg_ref(r)))
         if ref is not None:
-            pairs.setdefault((dataset_of(r), to_float(_p(r, "t"))), []).append((ref, r))
+            key = (dataset_of(r), to_float(_p(r, "t")), int(to_float(_p(r, "iterations"))))
+            pairs.setdefault(key, []).append((ref, r))
     if not pairs:
         ctx.notes.append(
             "no bspline_matched trial has a lawonn2014 trial with the same t, τ and n on the same "
@@ -1196,7 +1233,9 @@ def _spline(rows, ctx):
         )
         return
     recs = []
-    for (ds, t), pr in sorted(pairs.items(), key=lambda kv: (datasets.index(kv[0][0]), -kv[0][1])):
+    for (ds, t, n), pr in sorted(
+        pairs.items(), key=lambda kv: (datasets.index(kv[0][0]), kv[0][2], -kv[0][1])
+    ):
         a = [to_float(x.get("ratio")) for x, _ in pr]
         b = [to_float(y.get("ratio")) for _, y in pr]
         da = [to_float(x.get("hausdorff")) for x, _ in pr]
@@ -1209,7 +1248,7 @@ def _spline(rows, ctx):
                 to_float(y.get("reference_ratio")), to_float(x.get("ratio")), rel_tol=1e-6, abs_tol=1e-9
             )
         )
-        rec = {"dataset": ds, "t": t, "pairs": len(pr)}
+        rec = {"dataset": ds, "t": t, "n": n, "pairs": len(pr)}
         for name, vals in (
             ("smooth_ratio", a),
             ("spline_ratio", b),
@@ -1242,6 +1281,7 @@ def _spline(rows, ctx):
     display = [
         {"label": "curves", "key": "dataset"},
         {"label": "t", "key": "t"},
+        {"label": "n", "key": "n"},
         {"label": "pairs", "key": "pairs"},
         est("smooth_ratio", "K'/K0 lawonn2014"),
         est("spline_ratio", "K'/K0 spline"),
@@ -1272,7 +1312,7 @@ def _spline(rows, ctx):
             long_rows.append(
                 {
                     "t": rec["t"],
-                    "series": f"{rec['dataset']} · {who}",
+                    "series": f"{rec['dataset']}, n = {rec['n']} · {who}",
                     **{
                         f"{m}_{s}": rec[f"{name}_{m2}_{s}"]
                         for m, m2 in (("ratio", "ratio"), ("hausdorff", "d"))
@@ -1302,7 +1342,8 @@ def _spline_findings(recs, ctx):
     """The findings of the spline comparison (kept apart so the baselines' summary can extend it)."""
     for rec in recs:
         ctx.findings.append(
-            f"{rec['dataset']}, t = {rec['t']:g}: K'/K0 lawonn2014 {rec['smooth_ratio_mean']:.3f} vs. B-spline "
+            f"{rec['dataset']}, t = {rec['t']:g}, n = {rec['n']}: K'/K0 lawonn2014 "
+            f"{rec['smooth_ratio_mean']:.3f} vs. B-spline "
             f"{rec['spline_ratio_mean']:.3f} at d {rec['smooth_d_mean']:.3g} vs. {rec['spline_d_mean']:.3g}; "
             f"distance matched in {rec['matched']} pairs (|d/d* − 1| {rec['rel_error_range']})."
         )
@@ -1346,7 +1387,8 @@ def _fig23(datasets, pairs, ctx):
         cands = [(k, v) for k, v in pairs.items() if k[0] == ds]
         if not cands:
             continue
-        (_, t), pr = min(cands, key=lambda kv: abs(kv[0][1] - 0.1))
+        # the paper's setting: t closest to 0.1 at the paper's n = 20 (else the smallest n)
+        (_, t, _n), pr = min(cands, key=lambda kv: (abs(kv[0][1] - 0.1), abs(kv[0][2] - 20)))
         # prefer a pair whose distance was matched; say so when none was
         good = [p for p in pr if is_matched(p[1])] or pr
         x, y = min(good, key=lambda p: p[0].get("repetition", 0))

@@ -540,7 +540,8 @@ def gallery(
     for k, (V, F, scene, _, _, _) in prepared.items():
         stem = f"t{_slug(k[0])}_n{_slug(k[1])}"
         out = cell_dir / f"{stem}.png"
-        p = _plot(pv, V, F, scene, rad, cam, cell_size, "", False, None)
+        stamp = cell_label(k[0], k[1], items[k], tau).replace("\n", " | ")  # the cell file says what it shows
+        p = _plot(pv, V, F, scene, rad, cam, cell_size, stamp, False, None)
         cells[k] = _shot(p, out, transparent)
         curves = {lab: c for lab, c in _cell_curves(items[k]).items() if hasattr(c, "points")}
         if export and curves:  # the curves of every cell beside the figure, as JSON and VTK

@@ -64,6 +64,7 @@ def _tiny(name, **extra):
             ]
     elif name == "spline-comparison":
         d["repetitions"] = 1
+        d.pop("groups", None)
         d["datasets"] = [x for x in d["datasets"] if x["id"] == "zigzag"]
         d["methods"] = [
             "lawonn2014[t=0.1,tau=0.1,iterations=5]",
@@ -214,9 +215,10 @@ def _check_cells(res):
         assert sorted(e["file"] for e in index) == sorted(f.name for f in files), name
         must = ("t = ", "n = ", "τ = ", "K/K0 = ") if name == "gallery" else _TITLE_MUST
         for e in index:
-            assert all(m in e["title"] for m in must), (name, e)
+            title = " ".join(e["title"].split())  # line breaks and no-break spaces as plain spaces
+            assert all(m in title for m in must), (name, e)
             if name.startswith("fig19") or name.startswith("fig20"):
-                assert all(m in e["title"] for m in ("δ = ", "γp = ", "γg = ")), (name, e)
+                assert all(m in title for m in ("δ = ", "γp = ", "γg = ")), (name, e)
         # the curves of every panel are exported beside the figure
         exported = p.with_name(p.stem + "_curves")
         assert exported.is_dir() and any(exported.glob("*.json")) and any(exported.glob("*.vtk")), name
@@ -265,6 +267,31 @@ def test_convergence_report(stores, tmp_path):
     # both meshes carry the same curve: equal K0 on the original and the subdivided mesh
     k0 = {r["mesh"]: r["K0_mean"] for r in tab}
     assert k0["original"] == pytest.approx(k0["subdivided 1-to-4"], rel=1e-9)
+    if RENDERS:
+        # Fig. 18's columns 2 and 3 differ in τ only; where τ = 10 % and 5 % give the same curve, the report
+        # says so (the cell files still differ: each carries its own label)
+        from meshlines.registry import get
+        from meshlines.studies import build_dataset, load_results
+
+        curves = {}
+        for r in load_results(stores["convergence"]):
+            dp = (
+                json.loads(r["dataset_params"])
+                if isinstance(r["dataset_params"], str)
+                else r["dataset_params"]
+            )
+            mp = json.loads(r["method_params"]) if isinstance(r["method_params"], str) else r["method_params"]
+            if (
+                dp.get("subdivide") == 1
+                and mp["t"] == 0.5
+                and mp["iterations"] == 6
+                and mp["tau"] in (0.1, 0.05)
+            ):
+                problem = build_dataset(r["dataset_generator"], dp, rng=r["dataset_seed"])
+                curves[mp["tau"]] = get("lawonn2014").run(problem.mesh, problem.curve, **mp).curve.positions
+        identical = np.array_equal(curves[0.1], curves[0.05])
+        noted = [n for n in res.notes if n.startswith("fig18: these panels show the same curves")]
+        assert identical == any("t = 0.5" in n for n in noted), (identical, noted)
 
 
 def test_robustness_report(stores, tmp_path):
