@@ -2,9 +2,8 @@
 
 Feature lines use second and third derivatives, so on scans they follow the noise unless the input is smoothed
 (dissertation 4.1). rtsc offers four buttons, applied in this order on medical meshes (spec §5): smooth the
-mesh, diffuse the normals, diffuse the curvature, diffuse its derivative. This module provides the first two,
-which change what every line method computes from (positions, or normals and hence curvature and its
-derivative):
+mesh, diffuse the normals, diffuse the curvature, diffuse its derivative. This module provides all four;
+:func:`filtered` applies them so that every line method computes from the filtered quantities:
 
 :func:`diffuse`
     The Gaussian neighbourhood average of per-vertex values: vertex ``q`` contributes to ``p`` with weight
@@ -14,10 +13,15 @@ derivative):
     The mesh with diffused positions (rtsc's ``filter_mesh``); it shrinks curved parts by about ``σ² κ / 2``.
 :func:`diffuse_normals`
     Diffused, renormalised vertex normals (rtsc's ``filter_normals``).
+:func:`diffuse_curvature`, :func:`diffuse_derivative`
+    The curvature tensor ``II`` and the derivative tensor ``C`` averaged as ambient tensors
+    (``Σ II_ab u_a ⊗ u_b`` and the symmetric cubic form of ``C``) and projected back onto each receiving
+    vertex's tangent frame (rtsc's ``filter_curv`` and ``filter_dcurv``; trimesh2 rotates the tensors into
+    the receiving frame, the projection is the same for tangent planes that agree).
 :func:`filtered`
-    A mesh ready for the line methods: positions smoothed and/or normals diffused, with the normals installed
-    as the mesh's :class:`~meshlines.diffgeo.DiffGeo` normals, so curvature and its derivative are recomputed
-    from them (as rtsc recomputes them after each button).
+    A mesh ready for the line methods: positions smoothed, normals diffused (installed as the mesh's
+    :class:`~meshlines.diffgeo.DiffGeo` normals, so curvature and its derivative are recomputed from them, as
+    rtsc recomputes them after each button), then the curvature and its derivative diffused.
 
 ``σ`` is given in units of the median edge length (trimesh2's ``TriMesh::feature_size``); rtsc starts its
 buttons at ``σ = 0.5`` of it and grows it by 1.1 per click.
@@ -39,7 +43,15 @@ import numpy as np
 from ._validation import check_in_range
 from .mesh import Mesh
 
-__all__ = ["diffuse", "smooth_mesh", "diffuse_normals", "filtered", "median_edge_length"]
+__all__ = [
+    "diffuse",
+    "smooth_mesh",
+    "diffuse_normals",
+    "diffuse_curvature",
+    "diffuse_derivative",
+    "filtered",
+    "median_edge_length",
+]
 
 
 def median_edge_length(mesh):
@@ -109,12 +121,73 @@ def diffuse_normals(mesh, sigma=0.5):
     return np.divide(N, nrm, out=np.zeros_like(N), where=nrm > 0)
 
 
+def diffuse_curvature(geo, sigma=0.5):
+    """The curvature tensor ``(A, B, C)`` of ``geo`` (a :class:`~meshlines.diffgeo.DiffGeo`) in its vertex
+    frames, diffused over ``σ = sigma`` median edge lengths as ambient tensors (see the module docstring)."""
+    u, v = geo.frames
+    A, B, C = np.asarray(geo.curvature_tensor).T
+    T = (
+        A[:, None, None] * np.einsum("ni,nj->nij", u, u)
+        + B[:, None, None] * (np.einsum("ni,nj->nij", u, v) + np.einsum("ni,nj->nij", v, u))
+        + C[:, None, None] * np.einsum("ni,nj->nij", v, v)
+    )
+    n = T.shape[0]
+    T = diffuse(geo.mesh, T.reshape(n, 9), sigma, normals=geo.normals).reshape(n, 3, 3)
+    return np.stack(
+        [
+            np.einsum("ni,nij,nj->n", u, T, u),
+            np.einsum("ni,nij,nj->n", u, T, v),
+            np.einsum("ni,nij,nj->n", v, T, v),
+        ],
+        axis=1,
+    )
+
+
+def diffuse_derivative(geo, sigma=0.5):
+    """The curvature-derivative tensor ``(a, b, c, d)`` of ``geo`` in its vertex frames, diffused over
+    ``σ = sigma`` median edge lengths as an ambient symmetric cubic form (see the module docstring)."""
+    u, v = geo.frames
+    a, b, c, d = np.asarray(geo.derivative_tensor).T
+
+    def ooo(x, y, z):
+        return np.einsum("ni,nj,nk->nijk", x, y, z)
+
+    T = (
+        a[:, None, None, None] * ooo(u, u, u)
+        + b[:, None, None, None] * (ooo(u, u, v) + ooo(u, v, u) + ooo(v, u, u))
+        + c[:, None, None, None] * (ooo(u, v, v) + ooo(v, u, v) + ooo(v, v, u))
+        + d[:, None, None, None] * ooo(v, v, v)
+    )
+    n = T.shape[0]
+    T = diffuse(geo.mesh, T.reshape(n, 27), sigma, normals=geo.normals).reshape(n, 3, 3, 3)
+
+    def form(x, y, z):
+        return np.einsum("nijk,ni,nj,nk->n", T, x, y, z)
+
+    return np.stack([form(u, u, u), form(u, u, v), form(u, v, v), form(v, v, v)], axis=1)
+
+
+# DiffGeo attributes computed from the curvature tensor (dropped when it is replaced)
+_FROM_CURVATURE = (
+    "_eigen",
+    "principal",
+    "dominant",
+    "mean_curvature",
+    "gaussian_curvature",
+    "face_derivative_tensors",
+    "derivative_tensor",
+    "derivative_principal",
+    "dominant_derivative",
+)
+_FROM_DERIVATIVE = ("derivative_principal", "dominant_derivative")
+
+
 def _mesh_kwargs(mesh):
     return {} if getattr(mesh, "manifold_checked", True) else {"allow_nonmanifold": True}
 
 
-def filtered(mesh, *, smooth=0.0, normals=0.0):
-    """A copy of ``mesh`` prepared for line extraction by rtsc's first two filters.
+def filtered(mesh, *, smooth=0.0, normals=0.0, curvature=0.0, derivative=0.0):
+    """A copy of ``mesh`` prepared for line extraction by rtsc's four filters, in rtsc's order.
 
     Parameters
     ----------
@@ -123,13 +196,16 @@ def filtered(mesh, *, smooth=0.0, normals=0.0):
         Smooth the positions with ``σ = smooth`` median edge lengths first (default 0: off).
     normals : float, optional
         Then diffuse the vertex normals with ``σ = normals`` median edge lengths (default 0: off).
+    curvature : float, optional
+        Then diffuse the curvature tensor (default 0: off); the derivative is recomputed from it.
+    derivative : float, optional
+        Then diffuse the curvature-derivative tensor (default 0: off).
 
     Returns
     -------
     Mesh
         A new mesh (the input is not changed) whose :class:`~meshlines.diffgeo.DiffGeo` (the one every line
-        method uses, ``DiffGeo.of(m)``) has the diffused normals, so its curvature and curvature derivative
-        are computed from them.
+        method uses, ``DiffGeo.of(m)``) holds the filtered normals, curvature and derivative.
 
     Examples
     --------
@@ -145,10 +221,25 @@ def filtered(mesh, *, smooth=0.0, normals=0.0):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
     sm = check_in_range(smooth, 0.0, None, name="smooth")
     sn = check_in_range(normals, 0.0, None, name="normals")
+    sc = check_in_range(curvature, 0.0, None, name="curvature")
+    sd = check_in_range(derivative, 0.0, None, name="derivative")
+    from .diffgeo import DiffGeo
+
     out = smooth_mesh(mesh, sm) if sm > 0 else Mesh(mesh.V, mesh.F, name=mesh.name, **_mesh_kwargs(mesh))
     if sn > 0:
-        from .diffgeo import DiffGeo
-
         N = diffuse_normals(out, sn)
         out._cache[("diffgeo", "corrected")] = DiffGeo(out, normals=N)
+    geo = DiffGeo.of(out)
+    if sc > 0:
+        II = diffuse_curvature(geo, sc)
+        for k in _FROM_CURVATURE:
+            geo.__dict__.pop(k, None)
+        II.flags.writeable = False
+        geo.__dict__["curvature_tensor"] = II
+    if sd > 0:
+        C = diffuse_derivative(geo, sd)
+        for k in _FROM_DERIVATIVE:
+            geo.__dict__.pop(k, None)
+        C.flags.writeable = False
+        geo.__dict__["derivative_tensor"] = C
     return out

@@ -68,3 +68,37 @@ def test_filter_arguments_are_checked():
         filtered(m, normals=-0.5)
     with pytest.raises(TypeError, match="mesh"):
         smooth_mesh((m.V, m.F))
+
+
+def test_curvature_and_derivative_diffusion_on_a_noisy_sphere():
+    s = dg.sphere(1.0, subdivisions=4)
+    noisy = Mesh(dg.normal_jitter(s.V, s.F, 0.01, rng=np.random.default_rng(5)), s.F)
+    raw = DiffGeo.of(noisy)
+    f = filtered(noisy, curvature=1.5, derivative=1.5)
+    geo = DiffGeo.of(f)
+    k1, k2, _, _ = geo.principal
+    r1, r2, _, _ = raw.principal
+    # the unit sphere: κ1 = κ2 = 1 and C = 0 (its curvature does not change)
+    assert np.abs(np.r_[k1, k2] - 1).mean() < 0.5 * np.abs(np.r_[r1, r2] - 1).mean()
+    assert np.abs(geo.derivative_tensor).mean() < 0.5 * np.abs(raw.derivative_tensor).mean()
+    # curvature diffusion alone: the derivative is recomputed from the smoothed curvature, and smaller too
+    g2 = DiffGeo.of(filtered(noisy, curvature=1.5))
+    assert np.abs(g2.derivative_tensor).mean() < np.abs(raw.derivative_tensor).mean()
+    assert not np.shares_memory(geo.curvature_tensor, raw.curvature_tensor)
+
+
+def test_tensor_diffusion_keeps_a_constant_tensor_field_and_the_frame_projection():
+    c = dg.cylinder(1.0, 4.0, n_around=64, n_along=33)  # II = diag(1, 0) along (circle, axis) everywhere
+    m = Mesh(c.V, c.F)
+    geo = DiffGeo.of(m)
+    from meshlines.line_filters import diffuse_curvature
+
+    II = diffuse_curvature(geo, 0.7)
+    inner = np.abs(m.V[:, 2]) < 1.0  # away from the rims
+    A, B, C = II[inner].T
+    H = 0.5 * (A + C)
+    H0 = geo.mean_curvature[inner]
+    # averaging u ⊗ u over a patch of σ = 0.7 median edges of the circle and projecting back shrinks κ
+    # by the mean of cos² of the frame rotation, about 1 − σ²/R²
+    s2 = (0.7 * median_edge_length(m)) ** 2  # R = 1
+    assert np.allclose(H / H0, 1 - s2, atol=2e-3) and np.allclose(A * C - B**2, 0.0, atol=5e-3)
