@@ -74,16 +74,18 @@ REPLACED = {
     ),
 }
 
-# README command -> files it must write (relative to the working folder), as the README says.
+# README command (a regular expression matching the whole command) -> files it must write, relative to the
+# working folder, as the README says.
 OUTPUTS = {
-    "make demo": ["out/demo/report/index.html", "out/demo/report/report.md", "out/demo/report/tables"],
-    "meshlines curve ../shared/meshes/cow.off --vertices 10,200,900 --out initial.json": ["initial.json"],
-    "meshlines cut ../shared/meshes/aneurysm.obj drawn/curve_smoothed.json --out sac.ply vessel.ply": [
-        "sac.ply",
-        "vessel.ply",
-    ],
-    "meshlines report table1": ["results/table1-demo-report/index.html"],
+    r"make demo": ["out/demo/report/index.html", "out/demo/report/report.md", "out/demo/report/tables"],
+    r"meshlines curve \S+ --vertices [\d,]+ --out initial\.json": ["initial.json"],
+    r"meshlines cut \S+ drawn/curve_smoothed\.json --out sac\.ply vessel\.ply": ["sac.ply", "vessel.ply"],
+    r"meshlines report table1": ["results/table1-demo-report/index.html"],
 }
+
+
+def _outputs(cmd):
+    return [rel for pattern, rels in OUTPUTS.items() if re.fullmatch(pattern, cmd) for rel in rels]
 
 
 def _blocks():
@@ -269,14 +271,15 @@ def test_readme_step(kind, line, text, workdir):
         cmd = REPLACED[cmd][0].format(root=shlex.quote(str(ROOT)))
     _skip_without_meshes(text + " " + cmd, workdir)
     _run(cmd, workdir, f"README.md line {line}")
-    for rel in OUTPUTS.get(text, []):
+    for rel in _outputs(text):
         assert (workdir / rel).exists(), f"README.md line {line}: {text!r} did not write {rel}"
 
 
 def test_replacements_are_current():
     commands = {text for kind, _, text in STEPS if kind == "bash"}
     assert set(REPLACED) <= commands, f"stale REPLACED entries: {sorted(set(REPLACED) - commands)}"
-    assert set(OUTPUTS) <= commands, f"stale OUTPUTS entries: {sorted(set(OUTPUTS) - commands)}"
+    stale = [p for p in OUTPUTS if not any(re.fullmatch(p, c) for c in commands)]
+    assert not stale, f"OUTPUTS entries that match no README command: {stale}"
     assert all(why for _, why in REPLACED.values())
 
 
