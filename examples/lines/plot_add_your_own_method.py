@@ -96,9 +96,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402
 
 fig = plt.figure(figsize=(7, 4))
-ax = fig.add_subplot(projection="3d")
-ax.plot_trisurf(*mesh.V.T, triangles=mesh.F, color="0.85", linewidth=0, alpha=0.6)
-ax.add_collection3d(Line3DCollection(lines.positions, colors="crimson", linewidths=2))
+ax = fig.add_subplot(projection="3d", computed_zorder=False)  # the lines on top of the translucent surface
+ax.plot_trisurf(*mesh.V.T, triangles=mesh.F, color="0.85", linewidth=0, alpha=0.5, zorder=1)
+ax.add_collection3d(Line3DCollection(lines.positions, colors="crimson", linewidths=2, zorder=2))
 ax.set_box_aspect((1, 1, 0.35))
 ax.set_axis_off()
 ax.set_title("Parabolic lines (K = 0) of a torus")
