@@ -221,16 +221,28 @@ class DrawController:
         self.initial = None
         if len(self.picks) < 2:
             return
+        from meshlines.initial_curves import _prune_spurs
+
         cv = self.picks
         legs = list(zip(cv[:-1], cv[1:])) + ([(cv[-1], cv[0])] if self.closed else [])
         path = [cv[0]]
-        for a, b in legs:
+        picks = [(0, 0)]
+        for i, (a, b) in enumerate(legs):
             path.extend(self._leg(a, b)[1:])
+            if i + 1 < len(cv):
+                picks.append((i + 1, len(path) - 1))
         if self.closed:
             path = path[:-1]
-        if len(path) < 2:
+        # as dijkstra_curve does: a leg that runs back along the previous one is pruned (no hairpin)
+        path, picks, _ = _prune_spurs(path, picks, self.closed)
+        if len(path) < (3 if self.closed else 2):
             return
-        self.initial = SurfaceCurve(self.mesh, [SurfacePoint.vertex(v) for v in path], closed=self.closed)
+        self.initial = SurfaceCurve(
+            self.mesh,
+            [SurfacePoint.vertex(v) for v in path],
+            closed=self.closed,
+            picks=sorted(k for _, k in picks),
+        )
 
     # --------------------------------------------------------------------------------------------------------
     # parameters and smoothing

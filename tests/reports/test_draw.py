@@ -208,3 +208,21 @@ def test_window_headless_picks_sliders_and_screenshot_shows_both_curves(sphere, 
         assert len(ctl.picks) == 3
     finally:
         win.plotter.close()
+
+
+def test_drawn_curve_records_its_picks_and_has_no_hairpin():
+    """The drawing tool joins its clicks as dijkstra_curve does: a click that makes the next leg run back
+    along the previous one prunes the spur, and the saved curve records the picks still on it."""
+    from meshlines.initial_curves import dijkstra_curve, find_hairpins
+    from meshlines.reports.draw import DrawController
+    from meshlines.testing import graph_grid
+
+    n = 15
+    mesh = graph_grid(n, height=lambda x, y: 0.2 * x * x)
+    clicks = [7 * n + 2, 7 * n + 9, 7 * n + 5, 2 * n + 5]  # out along row 7 and back: a 4-edge spur
+    ctl = DrawController(mesh)
+    for v in clicks:
+        ctl.pick(v)
+    assert find_hairpins(ctl.initial.points) == []
+    ref = dijkstra_curve(mesh, clicks)
+    assert ctl.initial.points == ref.points and ctl.initial.picks == ref.picks
