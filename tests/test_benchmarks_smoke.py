@@ -11,7 +11,14 @@ BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
 
 @pytest.mark.parametrize(
     "script",
-    ["bench_smoothing.py", "bench_lines.py", "bench_pipeline.py", "bench_draw.py", "bench_view_lines.py"],
+    [
+        "bench_smoothing.py",
+        "bench_lines.py",
+        "bench_pipeline.py",
+        "bench_draw.py",
+        "bench_view_lines.py",
+        "bench_memory.py",
+    ],
 )
 def test_benchmark_script_quick_run(script, tmp_path):
     if not (BENCH / script).exists():

@@ -78,10 +78,11 @@ def test_split_visibility_tiled_equals_an_explicit_depth_map():
 
 
 RSS_PROBE = """
-import resource, sys
+import sys
 from meshlines.cli import main
 code = main(sys.argv[1:])
-print("maxrss_kib", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, "code", code)
+hwm = int(next(l for l in open("/proc/self/status") if l.startswith("VmHWM")).split()[1])
+print("maxrss_kib", hwm, "code", code)  # VmHWM: ru_maxrss would include the parent's RSS at the fork
 """
 
 
