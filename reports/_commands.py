@@ -38,13 +38,13 @@ def _run_demo(args):
     store = out / f"{args.study}.sqlite"
     tic = time.perf_counter()
     executor = "serial" if args.workers == 1 else "processes"
-    apply_meshes_argument(args)
-    summary = run_study(
-        args.study, store=store, executor=executor, workers=args.workers, fresh=args.fresh,
-        rerun_skipped=True, progress=verbosity() >= 0, tty=False if verbosity() > 0 else None,
-    )  # fmt: skip
-    t_study = time.perf_counter() - tic
-    res = write_report(store, None, out / "report", kind="table1", mesh_for_render="replay")
+    with apply_meshes_argument(args):  # the real-mesh folder for the trials and the report's replays
+        summary = run_study(
+            args.study, store=store, executor=executor, workers=args.workers, fresh=args.fresh,
+            rerun_skipped=True, progress=verbosity() >= 0, tty=False if verbosity() > 0 else None,
+        )  # fmt: skip
+        t_study = time.perf_counter() - tic
+        res = write_report(store, None, out / "report", kind="table1", mesh_for_render="replay")
     t_all = time.perf_counter() - tic
     c = summary.stored
     echo(

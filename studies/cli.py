@@ -7,6 +7,7 @@ progress of ``run`` goes to stderr.
 
 from __future__ import annotations
 
+import contextlib
 import os
 from pathlib import Path
 
@@ -88,22 +89,32 @@ def add_meshes_argument(p):
     )
 
 
+@contextlib.contextmanager
 def apply_meshes_argument(args):
-    """Point the real-mesh catalogue at ``--meshes DIR`` for this process and the workers it starts.
+    """Context manager: the real-mesh catalogue reads ``--meshes DIR`` while it is active.
 
-    Sets ``MESHLINES_SHARED_MESHES`` to the absolute folder (worker processes inherit the environment).
-    A folder that does not exist is a usage error.
+    Sets ``MESHLINES_SHARED_MESHES`` to the absolute folder, which the worker processes a run starts inherit,
+    and restores the previous value on exit (so a command called in-process leaves no trace). A folder that
+    does not exist is a usage error. Without ``--meshes`` nothing changes.
     """
     folder = getattr(args, "meshes", None)
     if folder is None:
-        return None
+        yield None
+        return
     from meshlines.datasets_gen.catalogue import ENV_VAR
 
     path = Path(folder).expanduser().absolute()
     if not path.is_dir():
         raise _error(f"--meshes: {folder} is not a folder")
+    old = os.environ.get(ENV_VAR)
     os.environ[ENV_VAR] = str(path)
-    return path
+    try:
+        yield path
+    finally:
+        if old is None:
+            os.environ.pop(ENV_VAR, None)
+        else:
+            os.environ[ENV_VAR] = old
 
 
 def exit_status(summary):
@@ -232,13 +243,13 @@ def _run_run(args):
         executor, workers, address = "serial", 1, None
     else:
         executor, workers, address = "processes", args.workers or os.cpu_count() or 1, None
-    apply_meshes_argument(args)
     verbosity = _verbosity(args)
-    summary = run_study(
-        args.study, store=args.store, executor=executor, workers=workers, dask_address=address,
-        timeout=args.timeout, rerun_failed=args.rerun_failed, rerun_skipped=True,
-        fresh=args.fresh, progress=verbosity >= 0, tty=False if verbosity > 0 else None,
-    )  # fmt: skip
+    with apply_meshes_argument(args):
+        summary = run_study(
+            args.study, store=args.store, executor=executor, workers=workers, dask_address=address,
+            timeout=args.timeout, rerun_failed=args.rerun_failed, rerun_skipped=True,
+            fresh=args.fresh, progress=verbosity >= 0, tty=False if verbosity > 0 else None,
+        )  # fmt: skip
     stored = sum(summary.stored.values())
     _echo(
         f"{summary.study}: ran {summary.ran} trials ({_fmt_counts(summary.counts)}) "

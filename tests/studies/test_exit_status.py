@@ -1,6 +1,8 @@
 """Exit statuses users can script on, the real-mesh folder (``--meshes``, the environment, the current
 directory) and skipped trials that run again by themselves once their cause is gone."""
 
+import os
+
 import pytest
 
 from meshlines import cli
@@ -42,7 +44,8 @@ def _small_mesh(folder, file="cow.off"):
 @pytest.fixture
 def no_env(monkeypatch, tmp_path):
     """No MESHLINES_SHARED_MESHES and a current directory without mesh folders (restored afterwards)."""
-    monkeypatch.delenv(ENV_VAR, raising=False)
+    monkeypatch.setenv(ENV_VAR, "recorded")  # so that monkeypatch restores the variable's original state
+    monkeypatch.delenv(ENV_VAR)
     monkeypatch.setattr(catalogue, "SOURCE_CHECKOUT_MESHES", tmp_path / "checkout" / "shared" / "meshes")
     work = tmp_path / "work" / "here"
     work.mkdir(parents=True)
@@ -118,6 +121,15 @@ def test_meshes_option_and_environment_choose_the_folder(tmp_path, no_env, monke
     assert status == 0, out + err
     status, _, err = _run(capsys, "study", "run", str(toml), "--store", store, "--meshes", "no/such/dir")
     assert status == 2 and "--meshes" in err
+    assert os.environ[ENV_VAR] == str(tmp_path / "nowhere")  # --meshes applied to its run only
+
+
+def test_meshes_option_leaves_the_environment_as_it_was(tmp_path, no_env, capsys):
+    toml = _study(tmp_path, "real3", [("w", "wavy_grid", "{ n = 7 }")])
+    (tmp_path / "m").mkdir()
+    argv = ["study", "run", str(toml), "--store", str(tmp_path / "s.sqlite"), "--workers", "1", "-q"]
+    assert _run(capsys, *argv, "--meshes", str(tmp_path / "m"))[0] == 0
+    assert ENV_VAR not in os.environ
 
 
 def test_search_path_order_without_the_environment(tmp_path, no_env):
