@@ -17,8 +17,10 @@ which this module implements step by step:
    centroid, so the choice does not depend on vertex numbering) to ``bc`` = (0, 0) and (d, 0), d their 3D
    distance, so the parameter domain has roughly the surface's scale. LSCM can fold the map (flipped uv
    triangles, where a straight uv segment maps to a zig-zag on the surface). With ``uv_map="auto"``
-   (default) such a patch gets a flip-free map instead: Tutte's embedding refined by libigl's SLIM
-   (:func:`slim_uv`); ``info`` reports ``uv_map``, ``uv_flipped`` and ``uv_flipped_lscm``. When no flip-free
+   (default) a patch with flipped triangles within 2 rings of the curve gets a flip-free map instead:
+   Tutte's embedding refined by libigl's SLIM (:func:`slim_uv`); flips further away (in filled-in regions)
+   do not touch the fit and LSCM is kept. ``info`` reports ``uv_map``, ``uv_flipped`` (in the patch),
+   ``uv_flipped_near`` (within 2 rings of the curve) and ``uv_flipped_lscm``. When no flip-free
    start exists (Tutte's map of a long tubular patch underflows), LSCM is kept and the result is marked
    ``status = "degraded"``.
 3. **Projection** of the curve points to uv (vertex → its uv, edge and face points → the same barycentric
@@ -88,6 +90,7 @@ PARAMETERIZATIONS = ("chord", "centripetal", "uniform")
 MATCH_KNOBS = ("scale", "beta")
 MATCH_MEASURES = ("hausdorff", "mean")
 UV_MAPS = ("auto", "lscm", "slim")
+MAP_BACKS = ("uv", "surface")
 
 # 3-point Gauss–Legendre nodes and weights on [0, 1]
 _GL_X = 0.5 + 0.5 * np.array([-math.sqrt(3.0 / 5.0), 0.0, math.sqrt(3.0 / 5.0)])
@@ -478,11 +481,15 @@ class BSplineLSCMFitter:
         patch.bc = np.array([[0.0, 0.0], [d, 0.0]])
         patch.n_flipped_lscm = None
         uv = None
+        near = _faces_near(pm, [patch.vinv[v] for v in seeds if patch.vinv[v] >= 0], rings=2)
+        patch.n_flipped_near_lscm = None
         if uv_map in ("lscm", "auto"):
             uv = lscm_uv(pm.V, pm.F, patch.b, patch.bc)
             patch.n_flipped_lscm = _n_flipped(uv, pm.F)
+            patch.n_flipped_near_lscm = _n_flipped(uv, pm.F, faces=near)
             patch.uv_map = "lscm"
-        if uv_map == "slim" or (uv_map == "auto" and patch.n_flipped_lscm):
+        # flips far from the curve (in filled-in regions) do not touch the fit: LSCM is kept there
+        if uv_map == "slim" or (uv_map == "auto" and patch.n_flipped_near_lscm):
             flip_free = slim_uv(pm)
             if flip_free is not None:
                 uv, patch.uv_map = flip_free, "slim"
@@ -496,6 +503,7 @@ class BSplineLSCMFitter:
             patch.uv, pm.F, boundary_vertices=np.flatnonzero(pm.is_boundary_vertex)
         )
         patch.n_flipped = _n_flipped(patch.uv, pm.F)
+        patch.n_flipped_near = _n_flipped(patch.uv, pm.F, faces=near)
         self._patches[key] = patch
         return patch, time.perf_counter() - tic
 
@@ -516,6 +524,7 @@ class BSplineLSCMFitter:
         match_maxeval=60,
         match_measure="hausdorff",
         uv_map="auto",
+        map_back="uv",
     ):
         """Fit a regularised cubic B-spline to ``curve`` in the LSCM domain and map it back.
 
@@ -542,6 +551,11 @@ class BSplineLSCMFitter:
         match_measure : {"hausdorff", "mean"}
             The distance matched: the Hausdorff distance (the paper's) or the mean distance
             (:func:`meshlines.metrics.mean_distance`, which one excursion does not dominate).
+        map_back : {"uv", "surface"}
+            How the spline returns to the surface: ``"uv"`` (the recipe) walks straight across the uv
+            triangles between dense samples, which bends at every mesh edge where the map's Jacobian jumps;
+            ``"surface"`` joins every 8th sample (about two uv edge lengths apart) by plane walks on the
+            surface instead, which leaves far less of the map's distortion in the curve.
         uv_map : {"auto", "lscm", "slim"}
             The parameterisation: ``"lscm"`` as in the paper; ``"slim"`` a flip-free map (Tutte's embedding
             refined by SLIM); ``"auto"`` (default) LSCM unless it flips triangles of the patch, then SLIM.
@@ -569,6 +583,7 @@ class BSplineLSCMFitter:
         match_maxeval = check_int(match_maxeval, name="match_maxeval", minimum=5)
         uv_map = check_choice(uv_map, UV_MAPS, name="uv_map")
         match_measure = check_choice(match_measure, MATCH_MEASURES, name="match_measure")
+        map_back = check_choice(map_back, MAP_BACKS, name="map_back")
         if match_distance is not None:
             match_distance = check_weight(match_distance, name="match_distance", positive=True)
             if match_knob == "scale" and a == 0 and b == 0:
@@ -595,6 +610,7 @@ class BSplineLSCMFitter:
             match_maxeval=match_maxeval,
             match_measure=match_measure,
             uv_map=uv_map,
+            map_back=map_back,
         )
 
         patch, setup = self.patch_for(curve, rings=rings, uv_map=uv_map)
@@ -612,7 +628,7 @@ class BSplineLSCMFitter:
         def run(alpha, beta, mm=n_control):
             system = system_for(mm)
             C = system.solve(alpha, beta)
-            chain, n_s, n_cl, stats = self._map_back(patch, system, C, ppts, closed, h_uv)
+            chain, n_s, n_cl, stats = self._map_back(patch, system, C, ppts, closed, h_uv, map_back)
             return chain, dict(n_samples=n_s, n_clamped=n_cl, trace=stats, regularised=system.regularised)
 
         info = dict(
@@ -625,6 +641,7 @@ class BSplineLSCMFitter:
             patch_filled=patch.filled,
             uv_map=patch.uv_map,
             uv_flipped=patch.n_flipped,
+            uv_flipped_near=patch.n_flipped_near,
             uv_flipped_lscm=patch.n_flipped_lscm,
             setup_seconds=setup,
         )
@@ -636,8 +653,11 @@ class BSplineLSCMFitter:
                     f"{extra['n_clamped']} of {extra['n_samples']} spline samples left the parameter domain and "
                     "were clamped to the patch boundary (the result follows the boundary there)"
                 )
-            if patch.n_flipped:
-                reasons.append(f"the {patch.uv_map} map has {patch.n_flipped} flipped triangles")
+            if patch.n_flipped_near:
+                reasons.append(
+                    f"the {patch.uv_map} map has {patch.n_flipped_near} flipped triangles within 2 rings of the "
+                    f"curve ({patch.n_flipped} in the patch)"
+                )
             return ("degraded", "; ".join(reasons)) if reasons else ("ok", "")
 
         if match_distance is None:
@@ -692,7 +712,9 @@ class BSplineLSCMFitter:
         # the number of control points is chosen too unless the caller fixed it: more when even the weakest
         # regularisation stays further than the target, fewer when the strongest stays closer, another one
         # when the distance jumps across the target
-        m_max = max(4, M)  # up to one control point per data point (a zig-zag needs them; the ridge keeps it posed)
+        m_max = max(
+            4, M
+        )  # up to one control point per data point (a zig-zag needs them; the ridge keeps it posed)
         tried, stages = [], {"bracket": 0, "bobyqa": 0, "bisection": 0}
         m_cur = n_control
         while True:
@@ -768,7 +790,7 @@ class BSplineLSCMFitter:
         )
 
     # ------------------------------------------------------------------------------------------------
-    def _map_back(self, patch, system, C, ppts, closed, h_uv):
+    def _map_back(self, patch, system, C, ppts, closed, h_uv, map_back="uv"):
         # dense samples: uv step <= h_uv / 4 (control polygon length bounds the spline length)
         poly = np.vstack([C, C[:1]]) if closed else C
         L = float(np.linalg.norm(np.diff(poly, axis=0), axis=1).sum())
@@ -782,9 +804,19 @@ class BSplineLSCMFitter:
             pts[0], pts[-1] = ppts[0], ppts[-1]
             pos[0] = ppts[0].position(patch.uv_mesh.V)
             pos[-1] = ppts[-1].position(patch.uv_mesh.V)
-        chain, stats = trace_points(
-            patch.uv_mesh, pts, pos, closed=closed, normal=(0.0, 0.0, 1.0), locate=patch.uv_locator.locate
-        )
+        if map_back == "surface":
+            # every 8th sample (about 2 uv edge lengths apart), joined by plane walks on the surface: the
+            # straight uv walk bends at every edge where the map's Jacobian jumps, which adds curvature
+            keep = list(range(0, n_s, 8))
+            if not closed and keep[-1] != n_s - 1:
+                keep.append(n_s - 1)
+            sub = [pts[i] for i in keep]
+            P3 = np.array([p.position(patch.mesh.V) for p in sub])
+            chain, stats = trace_points(patch.mesh, sub, P3, closed=closed)
+        else:
+            chain, stats = trace_points(
+                patch.uv_mesh, pts, pos, closed=closed, normal=(0.0, 0.0, 1.0), locate=patch.uv_locator.locate
+            )
         if not patch.identity:
             chain = [patch.to_mesh(p) for p in chain]
         return chain, n_s, n_clamped, stats
@@ -922,11 +954,23 @@ def _signed_areas(uv, F):
     return 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
 
 
-def _n_flipped(uv, F):
-    """Triangles whose uv orientation differs from the majority's (or that are degenerate in uv)."""
+def _n_flipped(uv, F, faces=None):
+    """Triangles whose uv orientation differs from the majority's (or that are degenerate in uv); with
+    ``faces``, only those among them are counted."""
     sa = _signed_areas(uv, F)
     major = 1.0 if np.sum(sa > 0) >= np.sum(sa < 0) else -1.0
-    return int(np.sum(sa * major <= 0))
+    bad = sa * major <= 0
+    return int(np.sum(bad if faces is None else bad[faces]))
+
+
+def _faces_near(pm, verts, *, rings):
+    """Faces of ``pm`` touching the ``rings``-ring of ``verts``."""
+    region = np.zeros(pm.n_vertices, dtype=bool)
+    region[np.asarray(verts, dtype=np.int64)] = True
+    A = pm.vertex_adjacency
+    for _ in range(rings):
+        region |= (A @ region.astype(float)) > 0
+    return np.flatnonzero(region[pm.F].any(axis=1))
 
 
 def slim_uv(pm, *, iterations=20):
@@ -1093,5 +1137,6 @@ class BSplineLSCM(_SolverEntry):
         match_maxeval=60,
         match_measure="hausdorff",
         uv_map="auto",
+        map_back="uv",
     )
     requirements = ("igl", "nlopt")

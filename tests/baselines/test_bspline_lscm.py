@@ -530,3 +530,17 @@ def test_matched_mode_on_the_mean_distance():
     d = mean_distance(c, res.curve, tol=1e-4)  # independent, finer quadrature
     assert abs(d / 0.03 - 1) < 0.015 and res.info["mean_distance"] == pytest.approx(d, rel=1e-3)
     assert res.info["distance"] > d  # the Hausdorff distance is larger: one point sets it
+
+
+def test_surface_map_back_leaves_less_of_the_distortion_in_the_curve():
+    from meshlines.initial_curves import plane_cut_curve
+
+    pytest.importorskip("CGAL")
+    cow = Mesh.from_file(shared_mesh("cow.off"))
+    c = plane_cut_curve(cow, cow.V.mean(axis=0), [1.0, 0.0, 0.0])  # a smooth loop, K0 = 0.90
+    uv = fit_bspline_lscm(cow, c)
+    surface = fit_bspline_lscm(cow, c, map_back="surface")
+    assert uv.info["uv_flipped"] > 0 and uv.info["uv_flipped_near"] == 0 and uv.info["uv_map"] == "lscm"
+    assert surface.K < 0.5 * uv.K  # measured 1.75 against 8.39
+    h = cow.mean_edge_length
+    assert hausdorff_distance(c, surface.curve, tol=h / 50) < 0.2 * h
