@@ -311,10 +311,11 @@ def fit_view(mesh, points, normals, *, region=None, camera="auto", size=(640, 48
         spread = min(np.ptp(sample @ u), np.ptp(sample @ r)) / max(
             np.ptp(sample @ u), np.ptp(sample @ r), 1e-12
         )
-        score = frac + 0.5 * spread + 0.2 * float(d @ upv)
+        # a curve on a patch is best seen from above the patch, along its mean normal; a loop around a tube
+        # (normals cancel) from above the mesh's up axis rather than from below
+        strength = float(np.linalg.norm(mean_n)) / max(len(N), 1)
+        score = frac + 0.5 * spread + 0.2 * (1.0 - strength) * float(d @ upv)
         if np.linalg.norm(mean_n) > 0:
-            # a curve on a patch is best seen from above the patch: along its mean normal
-            strength = float(np.linalg.norm(mean_n)) / max(len(N), 1)
             score += 0.6 * strength * float(d @ mean_n / np.linalg.norm(mean_n))
         if score > best_score + 1e-9:
             best, best_score = cam, score

@@ -258,7 +258,9 @@ def _plot(
         p.camera.view_angle = 30.0
         p.reset_camera_clipping_range()
     if caption:
-        p.add_text(str(caption), position="lower_left", font_size=7, color="#444444")
+        p.add_text(
+            str(caption), position="lower_left", font_size=max(7, int(window_size[1] / 48)), color="#444444"
+        )
     if anti_aliasing:
         p.enable_anti_aliasing(anti_aliasing)
     return p
