@@ -2,10 +2,11 @@
 directory) and skipped trials that run again by themselves once their cause is gone."""
 
 import os
+import time
 
 import pytest
 
-from meshlines import cli
+from meshlines import cli, registry
 from meshlines.datasets_gen import catalogue
 from meshlines.datasets_gen.catalogue import ENV_VAR, real_mesh_root, real_mesh_search_path
 from meshlines.io import write_mesh
@@ -13,12 +14,28 @@ from meshlines.studies import load_results
 from meshlines.testing import grid
 
 
-def _study(tmp_path, name, datasets):
+class _Sleeps(registry.Entry):
+    """A method that overruns any short timeout (worker processes import this file to get it)."""
+
+    name = "exit-status-test-sleeps"
+    role = "test"
+    defaults = {"seconds": 60.0}
+
+    def run(self, mesh, curve, **params):
+        time.sleep(params["seconds"])
+        raise AssertionError("not reached: the trial times out first")
+
+
+if "exit-status-test-sleeps" not in registry._REGISTRY:
+    registry.register(_Sleeps)
+
+
+def _study(tmp_path, name, datasets, methods=("lawonn2014[iterations=2]",)):
     lines = [
         f'name = "{name}"',
         "seed = 7",
         'metrics = ["K0", "K"]',
-        'methods = ["lawonn2014[iterations=2]"]',
+        "methods = [" + ", ".join(f'"{m}"' for m in methods) + "]",
     ]
     for d in datasets:
         lines += ["[[datasets]]", f'id = "{d[0]}"', f'generator = "{d[1]}"', f"params = {d[2]}"]
@@ -74,6 +91,16 @@ def test_failed_trials_exit_3(tmp_path, no_env, capsys):
     # failed trials are not retried without --rerun-failed, and the status stays 3
     status, out, _ = _run(capsys, *argv, "-q")
     assert status == 3 and "ran 0 trials" in out
+
+
+def test_timed_out_trials_exit_3(tmp_path, no_env, capsys):
+    toml = _study(tmp_path, "slow", [("w", "wavy_grid", "{ n = 7 }")], methods=["exit-status-test-sleeps"])
+    store = tmp_path / "slow.sqlite"
+    argv = ["study", "run", str(toml), "--store", str(store), "--workers", "1", "--timeout", "1", "-q"]
+    status, out, err = _run(capsys, *argv)
+    assert status == 3, out + err
+    assert "timeout 1" in out
+    assert [r["status"] for r in load_results(store)] == ["timeout"]
 
 
 def test_skipped_trials_exit_4_then_rerun_by_themselves_once_the_meshes_are_there(tmp_path, no_env, capsys):
