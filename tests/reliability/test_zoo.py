@@ -352,7 +352,8 @@ def test_every_method_refuses_clearly_or_returns_valid_output(zoo_name):
     OUTCOMES[(zoo_name, "(mesh)")] = mesh_note
     curve = None
     if mesh is not None:
-        curve, err = _call(dijkstra_curve, mesh, ctrl)
+        # the raw edge path (as recorded in RELIABILITY.md); pruning its retraced legs would warn
+        curve, err = _call(dijkstra_curve, mesh, ctrl, hairpins="keep")
         if err is None:
             OUTCOMES[(zoo_name, "(curve)")] = f"Dijkstra curve of {len(curve)} points"
         else:
@@ -376,7 +377,7 @@ def test_clean_grid_gives_valid_output_for_every_method():
     """The reference mesh must not be refused: otherwise the zoo says nothing about the methods."""
     V, F, ctrl, _ = clean_grid()
     mesh = Mesh(V, F)
-    curve = dijkstra_curve(mesh, ctrl)
+    curve = dijkstra_curve(mesh, ctrl, hairpins="keep")
     for name in method_names():
         outcome = run_entry(registry.get(name), mesh, curve, ctrl)
         assert outcome.startswith("ok"), f"{name}: {outcome}"
