@@ -117,7 +117,7 @@ class ManifoldSplineSolver:
     >>> F += [[j * n + i, (j + 1) * n + i + 1, (j + 1) * n + i] for j in range(n - 1) for i in range(n - 1)]
     >>> mesh = Mesh(V, F)
     >>> solver = ManifoldSplineSolver(mesh)
-    >>> c0 = dijkstra_curve(mesh, [1 * n + 1, 4 * n + 10, 10 * n + 9])
+    >>> c0 = dijkstra_curve(mesh, [1 * n + 1, 3 * n + 9, 10 * n + 6], hairpins="keep")
     >>> res = solver.fit(c0)
     >>> res.K < res.K0, res.curve.points[-1] == c0.points[-1]
     (True, True)
