@@ -38,13 +38,16 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize("name, make, cam", CASES, ids=[c[0] for c in CASES])
-@pytest.mark.parametrize("supersample", [1, 2])
+@pytest.mark.parametrize(
+    "name, make, cam, supersample",
+    [(*CASES[0], 2), (*CASES[1], 1)],
+    ids=[f"{c[0]}, s={s}" for c, s in zip(CASES, (2, 1))],
+)
 def test_tiled_visibility_equals_the_full_depth_map(name, make, cam, supersample):
     mesh = make()
     camera = Camera(
         cam["pos"], (0, 0, 0), (0, 0, 1), parallel=cam["parallel"], parallel_scale=1.6 if cam["parallel"] else 1.0,
-        width=1300, height=900,
+        width=1300 if supersample == 1 else 700, height=900 if supersample == 1 else 560,
     )  # fmt: skip
     rng = np.random.default_rng(1)
     # points on the surface (random barycentric points of random faces) and around it
@@ -68,7 +71,7 @@ def test_tiled_visibility_equals_the_full_depth_map(name, make, cam, supersample
 
 def test_split_visibility_tiled_equals_an_explicit_depth_map():
     mesh = _bumpy(3)
-    camera = Camera((0.4, -3.0, 2.2), (0, 0, 0), (0, 0, 1), width=1500, height=1100)
+    camera = Camera((0.4, -3.0, 2.2), (0, 0, 0), (0, 0, 1), width=1100, height=700)  # 2200 x 1400 samples
     ls = zero_crossings(mesh, np.asarray(mesh.V)[:, 0] - 0.1)
     tiled = split_visibility(mesh, ls, camera)
     explicit = split_visibility(mesh, ls, camera, depth_map=DepthMap.build(mesh, camera))

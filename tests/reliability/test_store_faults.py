@@ -162,7 +162,7 @@ def _alias(store, how):
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX process handling")
-@pytest.mark.parametrize("how", ["same path", "symlink", "hard link"])
+@pytest.mark.parametrize("how", ["same path", "symlink"])  # hard links: the deterministic test below
 def test_two_concurrent_runs_of_one_store_are_refused_or_serialised(tmp_path, how):
     driver = tmp_path / "driver.py"
     driver.write_text(DRIVER, encoding="utf-8")
