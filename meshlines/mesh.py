@@ -229,6 +229,7 @@ class Mesh:
             self._check_degenerate()
         if not allow_nonmanifold:
             self._check_manifold()
+            self.__dict__.pop("_halfedge_twin", None)  # only the checks need it (recomputed on demand)
         self.manifold_checked = not allow_nonmanifold
 
     # ----------------------------------------------------------------------------------------------------
@@ -449,8 +450,10 @@ class Mesh:
     def _halfedge_twin(self):
         """(3m,) the opposite half-edge ``3 g + j`` of half-edge ``3 f + k`` (``F[f, k] -> F[f, k+1]``), -1 on
         the boundary; meaningful where every edge has at most two half-edges."""
-        _ = self._edge_data  # the twins come out of the same sort as the edges
-        return self.__dict__["_halfedge_twin"]
+        if "_edge_data" not in self.__dict__:
+            _ = self._edge_data  # the twins come out of the same sort as the edges
+            return self.__dict__["_halfedge_twin"]
+        return _readonly(self._edge_sort()[2])  # dropped after the checks (24 bytes a face): sort again
 
     def _nonmanifold_vertices_reference(self):
         F = self._F
