@@ -1071,8 +1071,9 @@ def _benchmark(rows, ctx):
                   f"n = {n} (the text's fixed budget)")  # fmt: skip
         _render(
             ctx, name, grid, picked,
-            f"Fig. 21 ({label}): rows curves, columns t, {n_text}; τ = 10 %; initial red, smoothed green; "
-            "the cut panels show the two sides of the mesh split along the smoothed curve (meshlines.cut)",
+            f"Fig. 21 ({label}): rows curves, columns t, {n_text}; τ = 10 %; initial red, smoothed green"
+            + ("; the cut panels show the two sides of the mesh split along the smoothed curve (meshlines.cut)"
+               if label == "caption" else ""),
             camera="row", labels=True,
             paper=paper_map(
                 f"Fig. 21 ({label}'s n)", reproduced,
