@@ -31,6 +31,7 @@ __all__ = [
     "dijkstra_path",
     "dijkstra_curve",
     "find_hairpins",
+    "farthest_point_picks",
     "HairpinWarning",
     "plane_cut_curve",
     "snap_polyline",
@@ -254,6 +255,41 @@ def dijkstra_curve(
     )
     curve.hairpins = dict(found=found, pruned=pruned)
     return curve
+
+
+def farthest_point_picks(mesh, k, *, rng):
+    """``k`` control vertices spread over the mesh by farthest-point sampling, as users' picks in tests.
+
+    Graph distance over the mesh edges (Euclidean lengths); the first pick is
+    ``numpy.random.default_rng(rng).integers(n_vertices)``, each next one the vertex farthest from all
+    earlier picks (on its connected component). This is the rule of ``../shared/tools/fps_picks.py``, so a seed
+    gives the picks the project's reports quote (cow, seed 1: 1306, 2735, 2440, 2576).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    k : int >= 1
+    rng : int or numpy.random.Generator
+        The seed (or generator) of the first pick.
+
+    Returns
+    -------
+    list of int
+    """
+    import scipy.sparse as sp
+
+    k = check_int(k, name="k", minimum=1)
+    V, E = mesh.V, mesh.edges
+    w = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1)
+    G = sp.coo_matrix((w, (E[:, 0], E[:, 1])), shape=(len(V), len(V))).tocsr()
+    G = G + G.T
+    picks = [int(np.random.default_rng(rng).integers(len(V)))]
+    d = csgraph.dijkstra(G, indices=picks[0])
+    for _ in range(k - 1):
+        d[~np.isfinite(d)] = -1
+        picks.append(int(np.argmax(d)))
+        d = np.minimum(d, csgraph.dijkstra(G, indices=picks[-1]))
+    return picks
 
 
 def snap_polyline(mesh: Mesh, polyline: ArrayLike, *, closed: bool = False) -> SurfaceCurve:

@@ -46,20 +46,9 @@ def shared_folder():
 
 def fps_picks(mesh, k, seed):
     """Farthest-point picks exactly as ``../shared/tools/fps_picks.py`` computes them."""
-    import scipy.sparse as sp
-    from scipy.sparse import csgraph
+    from meshlines.initial_curves import farthest_point_picks
 
-    V, E = mesh.V, mesh.edges
-    w = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1)
-    G = sp.coo_matrix((w, (E[:, 0], E[:, 1])), shape=(len(V), len(V))).tocsr()
-    G = G + G.T
-    picks = [int(np.random.default_rng(seed).integers(len(V)))]
-    d = csgraph.dijkstra(G, indices=picks[0])
-    for _ in range(k - 1):
-        d[~np.isfinite(d)] = -1
-        picks.append(int(np.argmax(d)))
-        d = np.minimum(d, csgraph.dijkstra(G, indices=picks[-1]))
-    return picks
+    return farthest_point_picks(mesh, k, rng=seed)
 
 
 def off_surface(curve):

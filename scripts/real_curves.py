@@ -38,8 +38,6 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.sparse import csgraph
 
 REPO = Path(__file__).resolve().parent.parent
 DEFAULT_MESHES = Path(os.environ.get("MESHLINES_SHARED_MESHES", REPO.parent / "shared" / "meshes"))
@@ -47,29 +45,12 @@ T_VALUES = (0.5, 0.1, 0.0)
 GAP_TOL = 1e-6
 
 
-def fps_picks(mesh, k, seed, *, interior=False):
-    """Farthest-point picks over the edge graph (the rule of ``../shared/tools/fps_picks.py``).
+def fps_picks(mesh, k, seed):
+    """Farthest-point picks (:func:`meshlines.initial_curves.farthest_point_picks`, the rule of
+    ``../shared/tools/fps_picks.py``)."""
+    from meshlines.initial_curves import farthest_point_picks
 
-    ``interior``: never pick a boundary vertex (farthest points of a mesh with boundary lie on it, and the
-    method holds curve points at boundary vertices, so a curve along the boundary cannot be smoothed)."""
-    V, E = mesh.V, mesh.edges
-    w = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1)
-    G = sp.coo_matrix((w, (E[:, 0], E[:, 1])), shape=(len(V), len(V))).tocsr()
-    G = G + G.T
-    rng = np.random.default_rng(seed)
-    first = int(rng.integers(len(V)))
-    if interior and mesh.is_boundary_vertex[first]:
-        inner = np.flatnonzero(~mesh.is_boundary_vertex)
-        first = int(inner[np.argmin(np.linalg.norm(V[inner] - V[first], axis=1))])
-    picks = [first]
-    d = csgraph.dijkstra(G, indices=picks[0])
-    for _ in range(k - 1):
-        d[~np.isfinite(d)] = -1
-        if interior:
-            d[mesh.is_boundary_vertex] = -1
-        picks.append(int(np.argmax(d)))
-        d = np.minimum(d, csgraph.dijkstra(G, indices=picks[-1]))
-    return picks
+    return farthest_point_picks(mesh, k, rng=seed)
 
 
 def generated_meshes():

@@ -852,23 +852,11 @@ def anatomical_loop(
 
 
 def fps_picks(mesh, k, seed):
-    """``k`` farthest-point picks as ``../shared/tools/fps_picks.py`` computes them: graph distance over the
-    mesh edges (Euclidean lengths), first pick ``numpy.random.default_rng(seed).integers(n_vertices)``, each
-    next pick the vertex farthest from all earlier ones."""
-    import scipy.sparse as sp
-    from scipy.sparse import csgraph
+    """``k`` farthest-point picks as ``../shared/tools/fps_picks.py`` computes them
+    (:func:`meshlines.initial_curves.farthest_point_picks` with ``rng=seed``)."""
+    from meshlines.initial_curves import farthest_point_picks
 
-    V, E = mesh.V, mesh.edges
-    w = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1)
-    G = sp.coo_matrix((w, (E[:, 0], E[:, 1])), shape=(len(V), len(V))).tocsr()
-    G = G + G.T
-    picks = [int(np.random.default_rng(seed).integers(len(V)))]
-    d = csgraph.dijkstra(G, indices=picks[0])
-    for _ in range(k - 1):
-        d[~np.isfinite(d)] = -1
-        picks.append(int(np.argmax(d)))
-        d = np.minimum(d, csgraph.dijkstra(G, indices=picks[-1]))
-    return picks
+    return farthest_point_picks(mesh, k, rng=seed)
 
 
 def fps_curve(rng, *, mesh, fps_seed=0, k=4, hairpins="prune", closed=False, root=None, weld=None):

@@ -326,3 +326,31 @@ def test_picks_survive_json(tmp_path, flat_grid):
     assert [_vertex_ids(c)[k] for k in c.picks] == [0, 15, 35]
     back = SurfaceCurve.from_json(m, c.to_json())
     assert back.picks == c.picks
+
+
+def test_farthest_point_picks_follow_the_rule_and_are_seeded():
+    from meshlines.initial_curves import farthest_point_picks
+
+    n = 9
+    m = Mesh(*_plane(n))
+    # seed -> first pick as numpy draws it; then the far corners of the square grid
+    first = int(np.random.default_rng(3).integers(m.n_vertices))
+    picks = farthest_point_picks(m, 3, rng=3)
+    assert picks[0] == first and len(set(picks)) == 3
+    d = [np.linalg.norm(m.V[p] - m.V[picks[0]]) for p in range(m.n_vertices)]
+    assert d[picks[1]] == pytest.approx(max(d), rel=0.2)  # graph distance ~ Euclidean on a flat grid
+    assert farthest_point_picks(m, 3, rng=3) == picks
+    with pytest.raises(ValueError, match="k:"):
+        farthest_point_picks(m, 0, rng=3)
+
+
+def _plane(n):
+    xs = np.linspace(0.0, 1.0, n)
+    X, Y = np.meshgrid(xs, xs)
+    V = np.c_[X.ravel(), Y.ravel(), np.zeros(n * n)]
+    F = []
+    for j in range(n - 1):
+        for i in range(n - 1):
+            a = j * n + i
+            F += [[a, a + 1, a + n + 1], [a, a + n + 1, a + n]]
+    return V, np.array(F)
