@@ -314,7 +314,7 @@ def fit_view(mesh, points, normals, *, region=None, camera="auto", size=(640, 48
         # a curve on a patch is best seen from above the patch, along its mean normal; a loop around a tube
         # (normals cancel) from above the mesh's up axis rather than from below
         strength = float(np.linalg.norm(mean_n)) / max(len(N), 1)
-        score = frac + 0.5 * spread + 0.2 * (1.0 - strength) * float(d @ upv)
+        score = frac + (1.0 - strength) * (0.5 * spread + 0.2 * float(d @ upv))
         if np.linalg.norm(mean_n) > 0:
             score += 0.6 * strength * float(d @ mean_n / np.linalg.norm(mean_n))
         if score > best_score + 1e-9:

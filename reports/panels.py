@@ -215,9 +215,10 @@ def render_panels(
             continue
         if not isinstance(panel, dict) or "mesh" not in panel or "curves" not in panel:
             raise ValueError(f"panels[{key!r}]: expected a dict with 'mesh' and 'curves'")
+        tube = thickness * float(panel.get("tube", 1.0))  # close-ups draw thinner tubes, lifted less
         prepared[key] = (
             panel,
-            _prepare(panel["mesh"], panel["curves"], panel.get("colors"), lift, None, thickness=thickness),
+            _prepare(panel["mesh"], panel["curves"], panel.get("colors"), lift, None, thickness=tube),
         )
     if not prepared:
         raise ValueError("panels: every panel is None; nothing to render")
@@ -278,7 +279,7 @@ def render_panels(
             name += "_"
         used_names.add(name)
         out = cell_dir / f"{name}.png"
-        rad = radii.get(key, radius) * float(panel.get("tube", 1.0))
+        rad = radii.get(key, radius)
         label = ""
         if stamp and panel.get("title"):
             label = " | ".join(str(panel["title"]).replace("\u00a0", " ").split("\n")[:3])
