@@ -1350,6 +1350,18 @@ def _spline_findings(recs, ctx):
         )
 
 
+def retraced_points(curve, *, rtol=1e-9):
+    """How many points of ``curve`` have coinciding neighbours (the curve runs back along itself there)."""
+    import numpy as np
+
+    P = np.asarray(curve.positions, float)
+    if len(P) < 3:
+        return 0
+    prev, nxt = (np.roll(P, 1, axis=0), np.roll(P, -1, axis=0)) if curve.closed else (P[:-2], P[2:])
+    scale = float(np.linalg.norm(np.ptp(P, axis=0))) or 1.0
+    return int((np.linalg.norm(prev - nxt, axis=1) <= rtol * scale).sum())
+
+
 def match_tolerance(row):
     """The match tolerance of a bspline_matched row: its ``match_rtol`` (the fitter's default otherwise)."""
     v = to_float(_p(row, "match_rtol"))
@@ -1412,6 +1424,12 @@ def _fig23(datasets, pairs, ctx):
             notes.append(f"{ds}: no pair met the distance tolerance; the spline drawn is {slabel}")
         lab = f"{ds}, t = {to_float(_p(row, 't')):g}"
         init = problem.curve
+        back = retraced_points(init)
+        if back:
+            notes.append(
+                f"{ds}: the initial curve retraces itself at {back} point(s) (a Dijkstra leg that runs back "
+                "along the previous one), drawn as the data has it"
+            )
         all3 = {"initial": init, "smoothed (lawonn2014)": smooth_res.curve, "spline": spline_res.curve}
         cols = {
             "Init": ({"initial": init}, "initial curve"),
