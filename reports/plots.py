@@ -82,6 +82,7 @@ def _save(fig, path, dpi):
 METHOD_COLORS = {
     "lawonn2014": PAPER_COLORS["smoothed"],
     "bspline_matched": "#08306b",
+    "bspline_matched_mean": "#6baed6",
     "bspline_lscm": PAPER_COLORS["spline"],
     "manifold_spline": "#9467bd",
     "laplacian": "#ff7f0e",
@@ -422,7 +423,7 @@ _T1_PANELS = (
     ("kappa_before", "κ_g (rad)"),
     ("kappa_after", "κ_g' (rad)"),
     ("ratio", "κ_g'/κ_g"),
-    ("ratio_per_surface", "mean of K'/K0 per surface"),
+    ("ratio_per_surface", "mean of per-surface K'/K0\n(×: the paper's one κ_g'/κ_g)"),
     ("hausdorff_x100", "d·10²"),
     ("hausdorff_percent", "d %"),
 )
