@@ -43,6 +43,7 @@ from __future__ import annotations
 import inspect
 import re
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -53,6 +54,8 @@ __all__ = [
     "get_dataset",
     "available_datasets",
     "build_dataset",
+    "parameter_plane_folds",
+    "ParameterFolds",
 ]
 
 _FACTORIES = {}
@@ -298,7 +301,13 @@ def cubic_polynomial(
     Returns
     -------
     Problem
-        ``h`` is the grid spacing.
+        ``h`` is the grid spacing. ``info`` has ``n``, ``coeffs`` and the fold counts of the parametric noise:
+        ``folded_faces`` (faces turned over in the (x, y) parameter plane relative to the clean grid,
+        :func:`parameter_plane_folds`) and ``folded_near_curve`` (those with a vertex within 2 edge hops of
+        the initial path, the method's default allowable region); the metrics of the same names record them.
+        The folded surfaces are kept as they are (the paper's protocol may have had them): on the Table 1
+        settings only γ_p = 0.02 folds (about 14 faces per surface); at γ_p ≤ 0.01 on the 0.05 grid no vertex
+        can cross the opposite edge of its triangles (2·γ_p·√2 < 0.05/√2).
     """
     from meshlines import Mesh
 
@@ -312,8 +321,120 @@ def cubic_polynomial(
     if geometric_noise > 0:
         V = dg.geometric_noise(V, geometric_noise, fixed=fixed, rng=rng)
     mesh = Mesh(V, surface.F, name=f"cubic{n}")
-    info = {"n": n, "coeffs": [float(c) for c in surface.coeffs]}
+    folds = parameter_plane_folds(surface.V, V, surface.F, curve_vertices=path, rings=2)
+    info = {
+        "n": n,
+        "coeffs": [float(c) for c in surface.coeffs],
+        "folded_faces": int(folds.faces.size),
+        "folded_near_curve": int(folds.near_curve.size),
+    }
     return Problem(mesh, _vertex_curve(mesh, path), h=float(surface.spacing), info=info)
+
+
+class ParameterFolds(NamedTuple):
+    """Faces of a height-field mesh folded over in the (x, y) parameter plane (see
+    :func:`parameter_plane_folds`).
+
+    Attributes
+    ----------
+    faces : ndarray of int64
+        Ids of the folded faces, ascending.
+    near_curve : ndarray of int64
+        The folded faces within the given rings of the curve (empty when no curve was given).
+    """
+
+    faces: np.ndarray
+    near_curve: np.ndarray
+
+
+def parameter_plane_folds(V_ref, V, F, *, curve_vertices=None, rings=2):
+    """Faces whose orientation in the (x, y) plane is reversed relative to a reference (a fold detector).
+
+    Parametric noise moves the vertices of a height field in x and y; when a vertex crosses the opposite
+    edge of one of its triangles, that triangle turns over in the parameter plane and the mesh folds back on
+    itself (over the fold the mesh is no longer a graph z = f(x, y)). A face counts as folded when its signed
+    (x, y) area under ``V`` has the opposite sign of its area under ``V_ref``, or is exactly zero (collapsed).
+
+    Parameters
+    ----------
+    V_ref : (n, 2+) array_like of float
+        Reference positions (the clean grid); only x and y are read. No face may be degenerate here.
+    V : (n, 2+) array_like of float
+        Positions to test (after the noise); only x and y are read.
+    F : (m, 3) array_like of int
+        Faces (vertex ids), the same for both.
+    curve_vertices : array_like of int, optional
+        Vertex ids of a curve. A folded face counts as near the curve when at least one of its vertices is
+        within ``rings`` edge hops of a curve vertex (the vertices the method's allowable region of that many
+        rings is built from).
+    rings : int, optional
+        Edge hops for ``near_curve`` (default 2, the method's default allowable region).
+
+    Returns
+    -------
+    ParameterFolds
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: shapes that disagree, face ids out of range, a reference face of zero area,
+        ``rings < 0`` or curve vertices out of range.
+
+    Examples
+    --------
+    Two triangles of a unit square; moving vertex 1 across the diagonal 0-2 folds the first one:
+
+    >>> Vr = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> F = np.array([[0, 1, 2], [0, 2, 3]])
+    >>> V = Vr.copy(); V[1] = [0.2, 0.6]
+    >>> f = parameter_plane_folds(Vr, V, F, curve_vertices=[3], rings=0)
+    >>> f.faces.tolist(), f.near_curve.tolist()
+    ([0], [])
+    >>> parameter_plane_folds(Vr, V, F, curve_vertices=[1], rings=0).near_curve.tolist()
+    [0]
+    """
+    Vr = np.asarray(V_ref, dtype=np.float64)
+    Vn = np.asarray(V, dtype=np.float64)
+    F = np.asarray(F)
+    if Vr.ndim != 2 or Vr.shape[1] < 2:
+        raise ValueError(f"V_ref: expected an (n, 2) or (n, 3) array, got shape {Vr.shape}")
+    if Vn.shape != Vr.shape:
+        raise ValueError(f"V: shape {Vn.shape} differs from V_ref's {Vr.shape}")
+    if F.ndim != 2 or F.shape[1] != 3 or not np.issubdtype(F.dtype, np.integer):
+        raise ValueError(f"F: expected an (m, 3) integer array, got shape {F.shape} of {F.dtype}")
+    n = Vr.shape[0]
+    if F.size and (F.min() < 0 or F.max() >= n):
+        raise ValueError(f"F: vertex ids must lie in [0, {n}), got [{F.min()}, {F.max()}]")
+    rings = int(rings)
+    if rings < 0:
+        raise ValueError(f"rings: must be >= 0, got {rings}")
+
+    def signed_area2(P):
+        a, b, c = P[F[:, 0], :2], P[F[:, 1], :2], P[F[:, 2], :2]
+        return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+
+    ref = signed_area2(Vr)
+    if np.any(ref == 0):
+        bad = np.flatnonzero(ref == 0)
+        raise ValueError(f"V_ref: face(s) {bad[:5].tolist()} have zero area in the (x, y) plane")
+    now = signed_area2(Vn)
+    folded = np.flatnonzero(np.sign(now) != np.sign(ref)).astype(np.int64)
+    if curve_vertices is None:
+        return ParameterFolds(folded, np.empty(0, np.int64))
+    cv = np.asarray(curve_vertices, dtype=np.int64).ravel()
+    if cv.size and (cv.min() < 0 or cv.max() >= n):
+        raise ValueError(f"curve_vertices: vertex ids must lie in [0, {n}), got [{cv.min()}, {cv.max()}]")
+    import scipy.sparse as sp
+
+    e = np.r_[F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]
+    A = sp.coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n)).tocsr()
+    A = ((A + A.T) > 0).astype(np.float64)
+    near = np.zeros(n, dtype=bool)
+    near[cv] = True
+    for _ in range(rings):
+        near |= (A @ near.astype(np.float64)) > 0
+    close = folded[near[F[folded]].any(axis=1)]
+    return ParameterFolds(folded, close)
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -369,6 +490,31 @@ def real_mesh(rng, *, mesh, control_vertices, closed=False, weld=None, root=None
 register_dataset("wavy_grid", wavy_grid)
 register_dataset("cubic_polynomial", cubic_polynomial)
 register_dataset("real_mesh", real_mesh)
+
+
+def _problem_count(key):
+    def get(problem, result):
+        v = (problem.info or {}).get(key)
+        return None if v is None else int(v)
+
+    get.__name__ = f"_problem_{key}"
+    return get
+
+
+def _register_fold_metrics():
+    from .metrics_map import COMMON_METRICS, METRICS, register_metric
+
+    # facts of the dataset, recorded for smoothing and line trials alike; None for datasets without them
+    for key in ("folded_faces", "folded_near_curve"):
+        if key not in METRICS:
+            register_metric(key, _problem_count(key))
+        COMMON_METRICS.add(key)
+
+
+#: Metrics ``folded_faces`` and ``folded_near_curve``: the fold counts ``cubic_polynomial`` puts in
+#: ``Problem.info`` (:func:`parameter_plane_folds` against the clean grid; near = within 2 rings of the
+#: initial curve), so a study that lists them records them with each trial.
+_register_fold_metrics()
 
 
 # ============================================================================================================
