@@ -264,7 +264,13 @@ _PAGE_CSS = (
     "figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}"
     "figcaption{font-size:.9em;color:#444}.provenance{color:#555;font-size:.92em}"
     ".files a{margin-right:1em}.scroll{overflow-x:auto}"
+    # the Table 1 tables fit a 1280 px window, so d and d % show without scrolling sideways
+    "#table-table1,#table-table1_score{font-size:.8em}"
+    "#table-table1 th,#table-table1 td,#table-table1_score th,#table-table1_score td{padding:.2em .35em}"
 )
+
+#: Tables printed right after the findings, before the run details (the Table 1 scorecard).
+_TOP_TABLES = ("table1_score",)
 
 
 def write_report(
@@ -442,9 +448,14 @@ def write_report(
         what = f"{len(t1_rows)} trials of {method} | {_param_summary(t1_rows) or params}"
         if not any(r["n"] for r in t1):
             notes.append("no result row matches a Table 1 setting (n, t, δ, γp, γg): the comparison is empty")
+        from .table1_score import scorecard_table
+
+        score = scorecard_table(t1, t1_rows, method=method, fields=fields)
+        add_table("table1_score", score, what)  # the scorecard heads the page (_TOP_TABLES)
         add_table("table1", t1, what)
         add_figure("table1", plot_table1, t1, what=f"{len(t1_rows)} trials of {method}",
                    params=_param_summary(t1_rows) or params)  # fmt: skip
+        findings.extend([score.sentence, score.fold_text])
         findings.extend(_table1_findings(t1))
     summary = _summary_table(rows, meta, confidence)
     if summary is not None:
@@ -722,6 +733,21 @@ def _write_html(
         '<section class="findings"><h2>Findings</h2><ul>'
         + "".join(f"<li>{e(f)}</li>" for f in findings)
         + "</ul></section>",
+    ]
+
+    def put_table(name, tab):
+        parts.append(f"<h2>{e(tab.title or name)}</h2>")
+        links = " ".join(
+            f'<a href="{e(Path(os.path.relpath(p, base)).as_posix())}">{fmt}</a>'
+            for fmt, p in tables[name].items()
+        )
+        parts.append(f'<p class="files">files: {links}</p>')
+        parts.append('<div class="scroll">' + to_html(tab, table_id=f"table-{name}") + "</div>")
+
+    for name, tab in table_objs:
+        if name in _TOP_TABLES:
+            put_table(name, tab)
+    parts += [
         '<h2>Run</h2><table class="meshlines-table">',
         "<thead><tr><th>item</th><th>value</th></tr></thead><tbody>",
     ]
@@ -732,13 +758,8 @@ def _write_html(
     parts.append(f'<tr><th>trials</th><td style="text-align:left">{n_ok} ok of {len(rows)}</td></tr>')
     parts.append("</tbody></table>")
     for name, tab in table_objs:
-        parts.append(f"<h2>{e(tab.title or name)}</h2>")
-        links = " ".join(
-            f'<a href="{e(Path(os.path.relpath(p, base)).as_posix())}">{fmt}</a>'
-            for fmt, p in tables[name].items()
-        )
-        parts.append(f'<p class="files">files: {links}</p>')
-        parts.append('<div class="scroll">' + to_html(tab, table_id=f"table-{name}") + "</div>")
+        if name not in _TOP_TABLES:
+            put_table(name, tab)
     for name, p in figures.items():
         parts.append(f"<h2>Figure: {e(name)}</h2>")
         if name in paper_maps:
@@ -777,7 +798,8 @@ def _write_markdown(
     summary = _md_text(f"{prov} · {n_ok} ok trials of {len(rows)} · report kind {kind}")
     lines = [f"# {_md_no_html(title)}", "", summary, "", "## Findings", ""]
     lines += [f"- {_md_text(f)}" for f in findings] + [""]
-    for name, tab in table_objs:
+    top = [(n, t) for n, t in table_objs if n in _TOP_TABLES]
+    for name, tab in top + [(n, t) for n, t in table_objs if n not in _TOP_TABLES]:
         lines += [f"## {_md_no_html(tab.title or name)}", ""]
         links = " · ".join(
             f"[{fmt}]({Path(os.path.relpath(p, base)).as_posix()})" for fmt, p in tables[name].items()

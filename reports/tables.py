@@ -50,15 +50,19 @@ TABLE1_FIELDS = {
 
 _DEFAULT_ZERO = ("parametric_noise", "geometric_noise")
 
-#: Our Table 1 columns: (name, printed label, LaTeX label, paper column).
+#: Our Table 1 columns: (name, printed label, LaTeX label, paper column). The paper prints one ratio per row
+#: (κ_g'/κ_g); our mean of per-surface ratios has no published counterpart (see _NO_PAPER).
 _T1_METRICS = (
     ("kappa_before", "κ_g", r"$\kappa_g$", "kappa_before"),
     ("kappa_after", "κ_g'", r"$\kappa_g'$", "kappa_after"),
     ("ratio", "κ_g'/κ_g", r"$\kappa_g'/\kappa_g$", "ratio"),
-    ("ratio_per_surface", "mean K'/K0", r"$\overline{K'/K_0}$", "ratio"),
+    ("ratio_per_surface", "mean of per-surface K'/K0", r"$\overline{K'/K_0}$", "ratio"),
     ("hausdorff_x100", "d·10²", r"$d\cdot 10^2$", "hausdorff_x100"),
     ("hausdorff_percent", "d %", r"$d\,\%$", "hausdorff_percent"),
 )
+#: Our columns without a published counterpart: not flagged, and left off the printed table (the CSV has
+#: them; ``<name>_paper`` there repeats the paper's one ratio for the figure's comparison).
+_NO_PAPER = ("ratio_per_surface",)
 _T1_KEY_LABELS = {
     "row": ("#", r"\#"),
     "iterations": ("n", r"$n$"),
@@ -362,7 +366,9 @@ def table1_comparison(rows, *, method="lawonn2014", fields=None, confidence=0.95
     * κ_g = mean K0 and κ_g' = mean K, with t-intervals;
     * κ_g'/κ_g = mean K / mean K0, as the paper's column; its interval is the delta-method t-interval of a
       ratio of paired means. ``ratio_per_surface`` is the mean of the per-surface ratios K/K0 with a plain
-      t-interval (compared with the same paper column; see the note on row 12 in §3.1);
+      t-interval; the paper prints one ratio per row, not a per-surface mean, so this column is not flagged
+      (``ratio_per_surface_outside`` is None), is left off the printed table, and its ``_paper`` column
+      repeats the paper's κ_g'/κ_g (see the note on row 12 in §3.1);
     * d·10² = 100 · mean d;
     * d % = 100 · mean d(t) / mean d(t = 0), the reference being the t = 0 group with the same (n, δ, γp, γg).
       When both groups hold the same surfaces (equal, unique pairing keys) the interval is the paired delta
@@ -457,7 +463,9 @@ def table1_comparison(rows, *, method="lawonn2014", fields=None, confidence=0.95
             rec[f"{name}_ci_low"] = lo
             rec[f"{name}_ci_high"] = hi
             rec[f"{name}_paper"] = pv
-            if math.isfinite(lo) and math.isfinite(hi):
+            if name in _NO_PAPER:
+                rec[f"{name}_outside"] = None
+            elif math.isfinite(lo) and math.isfinite(hi):
                 rec[f"{name}_outside"] = bool(pv < lo - rounding or pv > hi + rounding)
             else:
                 rec[f"{name}_outside"] = None
@@ -478,6 +486,8 @@ def table1_comparison(rows, *, method="lawonn2014", fields=None, confidence=0.95
         for k in ("row", *TABLE1_KEYS, "n")
     ]
     for name, label, latex, _ in _T1_METRICS:
+        if name in _NO_PAPER:
+            continue
         display.append(
             {
                 "label": label,
@@ -507,8 +517,9 @@ def table1_comparison(rows, *, method="lawonn2014", fields=None, confidence=0.95
     caption = (
         f"Ours: mean ± half-width of the {_fmt_conf(confidence)} t-interval over N surfaces; paper values "
         f"beside them, marked * where the paper's value (± {rounding:g} for its rounding) lies outside our "
-        f"interval ({n_flag} cell(s)). κ_g'/κ_g = mean K'/mean K0 as in the paper; 'mean K'/K0' is the mean "
-        f"of per-surface ratios. d % = 100·mean d(t)/mean d(t=0) within (n, δ, γp, γg)."
+        f"interval ({n_flag} cell(s)). κ_g'/κ_g = mean K'/mean K0 as in the paper, which prints this one ratio "
+        f"per row; our mean of the per-surface ratios K'/K0 (no published counterpart) is in the CSV, column "
+        f"ratio_per_surface. d % = 100·mean d(t)/mean d(t=0) within (n, δ, γp, γg)."
     )
     return Table(
         out,

@@ -107,7 +107,7 @@ def test_table1_report_folder(tmp_path):
     res = write_report(_table1_rows(), META, tmp_path / "rep")
     out = res.out_dir
     assert res.html == out / "index.html" and res.markdown == out / "report.md"
-    assert sorted(res.tables) == ["summary", "table1"]
+    assert sorted(res.tables) == ["summary", "table1", "table1_score"]
     assert {"table1", "pareto"} <= set(res.figures)
     for paths in res.tables.values():
         for fmt, p in paths.items():
