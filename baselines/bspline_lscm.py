@@ -3,7 +3,7 @@
 The source (dissertation Sec. 3.2.9.3) emulates Hofer & Pottmann's splines in manifolds by a global surface
 parameterisation (least-squares conformal maps), a least-squares fit of a cubic B-spline with a uniform knot
 vector, and a regularisation that penalises length and linearised curvature; the initial curve is projected
-into the parameter domain, fitted, and mapped back. ``curve_smoothing.md`` §5.2 turns this into a recipe,
+into the parameter domain, fitted, and mapped back. ``docs/method.md`` §5.2 turns this into a recipe,
 which this module implements step by step:
 
 1. **Patch.** The whole mesh if it is a topological disk (one component, one boundary loop, Euler
@@ -1086,7 +1086,7 @@ def fit_bspline_lscm(mesh, curve, **params):
 
     Notes
     -----
-    ``curve_smoothing.md`` §5 (the recipe) and dissertation Sec. 3.2.9.3 (the comparison it emulates).
+    ``docs/method.md`` §5 (the recipe) and dissertation Sec. 3.2.9.3 (the comparison it emulates).
 
     References
     ----------

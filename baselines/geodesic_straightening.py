@@ -5,7 +5,7 @@ shortens it by intrinsic edge flips (Sharp & Crane, "You can find geodesic paths
 flipping edges", 2020) into a locally shortest geodesic with the same end points, in the same homotopy class
 (``find_geodesic_path_poly`` for open curves, ``find_geodesic_loop`` for closed ones). That is the limit the
 smoothing method approaches for t = τ = 0 ("straightest geodesic"), and the reference of d % in
-``curve_smoothing.md`` §3.1; on a mesh without spherical vertices the two notions coincide away from
+``docs/method.md`` §3.1; on a mesh without spherical vertices the two notions coincide away from
 vertices.
 
 The solver returns a 3D polyline whose points lie on mesh edges or vertices. Each point is converted to an

@@ -1,6 +1,6 @@
 """Image-space feature lines: edges and ridges detected in rendered depth, normal and shading buffers.
 
-The classic alternative to object-space feature lines (``feature_lines.md`` §1–§2): render the mesh for a
+The classic alternative to object-space feature lines (``docs/feature-lines.md`` §1–§2): render the mesh for a
 :class:`~meshlines.camera.Camera`, then run 2D detectors on the G-buffer (Saito & Takahashi 1990; Decaudin
 1996). Silhouettes are depth discontinuities, creases are normal discontinuities, and tone edges or dark
 lines of the shading give further lines. The results are pixels *and* points on the surface, so they can be

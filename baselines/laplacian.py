@@ -273,7 +273,7 @@ def laplacian_smooth(mesh, curve, **params):
 
     Notes
     -----
-    The naive baseline that the curve-smoothing method of ``curve_smoothing.md`` improves on (its
+    The naive baseline that the curve-smoothing method of ``docs/method.md`` improves on (its
     conclusions call it a Laplacian smoothing with a carefully constructed operator).
 
     Examples

@@ -7,7 +7,7 @@ spline-in-tension energy plus a fit term,
     E(x) = w_len Σ ‖x_{i+1} − x_i‖² + w_bend Σ ‖x_{i−1} − 2x_i + x_{i+1}‖² + w_fit Σ ‖x_i − x_i⁰‖²,
 
 with cyclic indices for closed curves and the two end points fixed for open ones. It is minimised by a
-predictor–corrector iteration ([DERIVED] from the paper's description, ``curve_smoothing.md`` §5.1):
+predictor–corrector iteration ([DERIVED] from the paper's description, ``docs/method.md`` §5.1):
 
 * **predictor** (``step="tangent"``, default): each free point moves in the tangent plane of its face,
   x_i = x_i^k + T_i y_i with an orthonormal 2 × 3 frame T_i, and E + w_prox Σ ‖T_i y_i‖² is minimised over
@@ -347,7 +347,7 @@ def fit_manifold_spline(mesh, curve, **params):
 
     Notes
     -----
-    ``curve_smoothing.md`` §5.1: the iterative alternative to a global parameterisation that the source
+    ``docs/method.md`` §5.1: the iterative alternative to a global parameterisation that the source
     mentions (tangent-space steps followed by projection).
 
     References

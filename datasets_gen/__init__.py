@@ -8,7 +8,7 @@ Import as ``meshlines.datasets_gen``. Every generator takes and returns plain ar
 Randomness enters only through ``rng`` (None, an int seed or a ``numpy.random.Generator``).
 
 Curvature sign convention, for every generator here: S = dn, so a sphere with outward normals has
-k1 = k2 = +1/R (as in ``shared/specs/feature_lines.md``); graphs use the upward normal, so at a critical point
+k1 = k2 = +1/R (as in ``docs/feature-lines.md``); graphs use the upward normal, so at a critical point
 of z = f(x, y) the principal curvatures are the eigenvalues of −Hess f. Principal curvatures are ordered
 k1 ≥ k2 by signed value.
 """
@@ -35,7 +35,7 @@ from .polynomial_surface import (
 from .subdivision import remesh_isotropic, subdivide_midpoint
 
 __all__ = [
-    # polynomial height fields (curve_smoothing.md §3.2)
+    # polynomial height fields (docs/method.md §3.2)
     "PolynomialSurface",
     "PrincipalCurvatures",
     "cubic_polynomial_surface",
@@ -58,7 +58,7 @@ __all__ = [
     "saddle",
     "sphere",
     "torus",
-    # initial curves (curve_smoothing.md §3.3)
+    # initial curves (docs/method.md §3.3)
     "random_control_vertices",
     "staircase_path",
     "table1_initial_path",

@@ -5,7 +5,7 @@ Sign convention (shared by all of :mod:`meshlines.datasets_gen`)
 -----------------------------------------------------------------
 The shape operator is S = dn: the normal curvature in a unit tangent t is ⟨dn(t), t⟩ = −⟨γ'', n⟩ for a
 unit-speed surface curve γ with γ' = t. With outward normals a sphere of radius R has k1 = k2 = +1/R and mean
-curvature H = (k1 + k2)/2 = +1/R, as in ``shared/specs/feature_lines.md`` §3.2 ("positive for convex regions
+curvature H = (k1 + k2)/2 = +1/R, as in ``docs/feature-lines.md`` §3.2 ("positive for convex regions
 with outward normals", II(e) = dn(e)). Closed surfaces carry outward normals; graphs z = f(x, y) carry the
 upward normal, so a bowl z = x² + y² has k1 = k2 = −2 at its bottom (the eigenvalues of −Hess f).
 

@@ -1,7 +1,7 @@
 """Initial curves of the synthetic experiment, as open vertex paths on the polynomial grid.
 
 All paths are arrays of grid vertex indices ``j * n + i`` (see :func:`~meshlines.datasets_gen.grid_index`);
-the same indices are used on every surface (clean or noisy), as spec ``curve_smoothing.md`` §3.3 argues the
+the same indices are used on every surface (clean or noisy), as ``docs/method.md`` §3.3 argues the
 paper did. Steps are written as letters:
 
 ====== =========== ===========================================
@@ -141,7 +141,7 @@ def zigzag_path(pattern="hhdd", repeats=9, *, start=None, n=41, diagonal="same")
 
     Notes
     -----
-    Spec ``curve_smoothing.md`` §3.3, table "Zig-zag families". On the flat grid every change between an ``h``
+    ``docs/method.md`` §3.3, table "Zig-zag families". On the flat grid every change between an ``h``
     and a ``d`` run turns by 45°, so (h h d d) × 9 has 17 turns of π/4, a total turning of 17π/4 ≈ 13.35 rad,
     near Table 1's K0 ≈ 13.4.
 

@@ -1,4 +1,4 @@
-"""Vertex noise for the robustness experiments (spec ``curve_smoothing.md`` §3.2) and for general meshes.
+"""Vertex noise for the robustness experiments (``docs/method.md`` §3.2) and for general meshes.
 
 Every function returns a new ``(n, 3)`` float64 array and leaves the vertices listed in ``fixed``
 bit-identical. The random draws are made for *all* vertices and then discarded for the fixed ones, so for

@@ -4,7 +4,7 @@ The surfaces are the graphs z = f(x, y) of
 
     f(x, y) = A x² + B xy + C y² + D x³ + E x²y + F xy² + G y³,
 
-sampled on an n × n vertex grid over [−extent, extent]² (spec ``curve_smoothing.md`` §3.2). With the defaults
+sampled on an n × n vertex grid over [−extent, extent]² (``docs/method.md`` §3.2). With the defaults
 (n = 41, extent = 1) neighbouring vertices are exactly 0.05 apart in x and y.
 
 Grid indexing
@@ -285,7 +285,7 @@ def random_cubic_coefficients(delta, *, rng=None):
 
     Notes
     -----
-    Spec ``curve_smoothing.md`` §3.2, source Sec. 3.2.9.1 ("all uniformly distributed pseudo-random numbers in
+    ``docs/method.md`` §3.2, source Sec. 3.2.9.1 ("all uniformly distributed pseudo-random numbers in
     the interval [−δ, δ]").
 
     Examples
@@ -325,7 +325,7 @@ def cubic_polynomial_surface(coeffs, *, n=41, extent=1.0, diagonal="same"):
 
     Notes
     -----
-    Spec ``curve_smoothing.md`` §3.2: the source's "40 × 40 grid" with spacing 0.05 is read as 41 × 41
+    ``docs/method.md`` §3.2: the source's "40 × 40 grid" with spacing 0.05 is read as 41 × 41
     vertices; the triangulation is not given by the source, the same-diagonal split is the spec's choice.
 
     Examples

@@ -34,7 +34,7 @@ def subdivide_midpoint(V, F):
     -----
     No vertex moves (no smoothing), so the refined mesh is the same piecewise-linear surface: planar input
     stays planar and the area is unchanged. Counts: n + e vertices, 4m faces, 2e + 3m edges. Used for the
-    subdivided column of Fig. 18 (spec ``curve_smoothing.md`` §3.4).
+    subdivided column of Fig. 18 (``docs/method.md`` §3.4).
 
     Examples
     --------

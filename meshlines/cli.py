@@ -669,7 +669,7 @@ register_subcommand(
     _run_curve,
     description=(
         "Build an initial surface curve on a mesh and print its point count, length and total geodesic\n"
-        "curvature K = sum |kappa_i| (curve_smoothing.md 2.3-2.4). --vertices joins control vertices by\n"
+        "curvature K = sum |kappa_i| (docs/method.md 2.3-2.4). --vertices joins control vertices by\n"
         "shortest edge paths (Euclidean edge lengths); --plane intersects the mesh with a plane. The curve\n"
         "can be saved as JSON (readable by SurfaceCurve.from_json) and as a VTK polyline."
     ),

@@ -1,4 +1,4 @@
-"""Discrete differential geometry shared by the feature-line methods (spec ``feature_lines.md`` §3).
+"""Discrete differential geometry shared by the feature-line methods (``docs/feature-lines.md`` §3).
 
 Everything is computed lazily, once per mesh, and vectorised over faces (no Python loop over faces):
 
@@ -18,7 +18,7 @@ curvature shares one computation.
 Sign convention
 ---------------
 The shape operator is ``S = dn``, ``II(e) = ⟨dn(e), e⟩``: with outward normals a sphere of radius R has
-``k1 = k2 = +1/R`` (as :mod:`meshlines.datasets_gen` and ``feature_lines.md`` §3.2). Graphs with upward
+``k1 = k2 = +1/R`` (as :mod:`meshlines.datasets_gen` and ``docs/feature-lines.md`` §3.2). Graphs with upward
 normals have negative curvature where they are convex from below (a bowl ``z = x² + y²`` has ``k = −2`` at the
 bottom). Face orientation is counter-clockwise seen from the side the normals point to.
 

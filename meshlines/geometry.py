@@ -1,6 +1,6 @@
 """Discrete differential geometry of curves on meshes: unfolding and discrete geodesic curvature.
 
-Implements ``curve_smoothing.md`` §2.3 (Polthier & Schmies' discrete geodesic curvature):
+Implements ``docs/method.md`` §2.3 (Polthier & Schmies' discrete geodesic curvature):
 
 * at an **edge point** (θ = 2π) the two triangles at the edge are unfolded into the plane and the signed
   turning angle ζ of the unfolded polyline is the curvature;

@@ -1,7 +1,7 @@
 """Initial surface curves, drawn the way the method's users draw them.
 
 * :func:`dijkstra_curve`: control vertices joined by shortest edge paths (Dijkstra with Euclidean edge
-  lengths), open or closed (``curve_smoothing.md`` §2.4);
+  lengths), open or closed (``docs/method.md`` §2.4);
 * :func:`plane_cut_curve`: the intersection of the mesh with a plane (CGAL ``Polygon_mesh_slicer``), snapped to
   a surface curve of edge points;
 * :func:`snap_polyline`: an arbitrary 3D polyline near the surface, snapped to the nearest vertices and joined

@@ -1,4 +1,4 @@
-"""Line extraction on triangle meshes and the :class:`LineSet` type (spec ``feature_lines.md`` §2, §3.6).
+"""Line extraction on triangle meshes and the :class:`LineSet` type (``docs/feature-lines.md`` §2, §3.6).
 
 Extraction (all vectorised over faces)
 --------------------------------------

@@ -3,7 +3,7 @@
 A *surface point* is a mesh vertex, a point on an edge ``(a, b, s)`` at ``(1 - s) x_a + s x_b``, or a point in a
 face ``(f, barycentrics)``. A *surface curve* is an ordered sequence of surface points, open or closed, with the
 **adjacency invariant**: consecutive points lie in a common closed triangle, so every straight segment of the
-curve lies on the surface (``curve_smoothing.md`` §2.2).
+curve lies on the surface (``docs/method.md`` §2.2).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Hidden-line removal: the parts of feature lines a camera sees (``feature_lines.md`` §2, "Visibility").
+"""Hidden-line removal: the parts of feature lines a camera sees (``docs/feature-lines.md`` §2, "Visibility").
 
 Lines lie *on* the surface that hides them, so visibility is a comparison of depths that are equal up to
 rounding and tessellation. The pipeline is:

@@ -2,7 +2,7 @@
 
 An initial surface curve (typically Dijkstra edge paths through user-picked vertices) is smoothed by reducing
 its discrete geodesic curvature towards ``t`` times the initial curvature, point by point, while every point
-stays within its *allowable region*. The code follows the paper's pseudo-code (``curve_smoothing.md`` §1.1)::
+stays within its *allowable region*. The code follows the paper's pseudo-code (``docs/method.md`` §1.1)::
 
     initialize(p)
     [φ] = computeDesiredAngles(p)

@@ -1,5 +1,5 @@
 """Apparent ridges: maxima of the view-dependent curvature along its own screen direction
-(``feature_lines.md`` §4.5, Judd, Durand & Adelson 2007).
+(``docs/feature-lines.md`` §4.5, Judd, Durand & Adelson 2007).
 
 The view-dependent curvature measures how fast the surface normal turns per unit of *screen* distance. Where
 the surface is seen at a grazing angle a small step on the screen covers a long stretch of surface, so the

@@ -1,4 +1,4 @@
-"""Contours (silhouettes) of a mesh for a camera (``feature_lines.md`` §4.1, dissertation 4.2.1)."""
+"""Contours (silhouettes) of a mesh for a camera (``docs/feature-lines.md`` §4.1, dissertation 4.2.1)."""
 
 from __future__ import annotations
 

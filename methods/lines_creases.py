@@ -1,4 +1,4 @@
-"""Crease lines: mesh edges with a large dihedral angle (``feature_lines.md`` §4.2, dissertation 4.2.2)."""
+"""Crease lines: mesh edges with a large dihedral angle (``docs/feature-lines.md`` §4.2, dissertation 4.2.2)."""
 
 from __future__ import annotations
 

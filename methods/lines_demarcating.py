@@ -1,5 +1,5 @@
 """Demarcating curves: zero set of the normal curvature in the direction of largest curvature change
-(``feature_lines.md`` §4.7, Kolomenkin, Shimshoni & Tal 2008)."""
+(``docs/feature-lines.md`` §4.7, Kolomenkin, Shimshoni & Tal 2008)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Isophotes: level sets of the Lambertian illumination ``n·l`` (``feature_lines.md`` §4.9, rtsc's
+"""Isophotes: level sets of the Lambertian illumination ``n·l`` (``docs/feature-lines.md`` §4.9, rtsc's
 ``draw_isophotes``)."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Laplacian lines: zero crossings of the Laplacian of the illumination (``feature_lines.md`` §4.8,
+"""Laplacian lines: zero crossings of the Laplacian of the illumination (``docs/feature-lines.md`` §4.8,
 Zhang et al. 2009/2011)."""
 
 from __future__ import annotations

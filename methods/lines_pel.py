@@ -1,5 +1,5 @@
 """Photic extremum lines (PELs): maxima of the illumination gradient magnitude along the gradient
-(``feature_lines.md`` §4.6, Xie et al. 2007).
+(``docs/feature-lines.md`` §4.6, Xie et al. 2007).
 
 The module also provides the light model shared with :mod:`meshlines.methods.lines_laplacian`:
 :func:`illumination` evaluates the Lambertian term ``f = n·l`` of a directional light or of a headlight, and
@@ -387,7 +387,7 @@ def illumination(
 
     Notes
     -----
-    Spec ``feature_lines.md`` §2 (per-frame data), §3.4 (gradient), §3.5 (Laplace–Beltrami), §4.1 (local
+    ``docs/feature-lines.md`` §2 (per-frame data), §3.4 (gradient), §3.5 (Laplace–Beltrami), §4.1 (local
     smoothing of a scalar field), §4.6 and §4.8 (the illumination of PELs and Laplacian lines).
 
     * **Light model.** Lambertian ``f = n·l``, *unclamped* by default: it is smooth on a smooth surface,

@@ -1,5 +1,5 @@
 """Principal highlights (DeCarlo & Rusinkiewicz 2007) and the zero sets of the Gaussian and mean curvature:
-the cheap line kinds of rtsc 1.6 beyond the survey (``feature_lines.md`` §4.9)."""
+the cheap line kinds of rtsc 1.6 beyond the survey (``docs/feature-lines.md`` §4.9)."""
 
 from __future__ import annotations
 

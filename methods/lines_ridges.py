@@ -1,5 +1,5 @@
 """Ridges and valleys: extrema of the dominant principal curvature along its own direction
-(``feature_lines.md`` §4.3, dissertation 4.2.3, Ohtake et al. 2004)."""
+(``docs/feature-lines.md`` §4.3, dissertation 4.2.3, Ohtake et al. 2004)."""
 
 from __future__ import annotations
 

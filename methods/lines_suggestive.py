@@ -1,5 +1,5 @@
 """Suggestive contours and suggestive highlights: zeros of the radial curvature with a derivative test
-(``feature_lines.md`` §4.4 and §4.9; DeCarlo et al. 2003, 2004; DeCarlo & Rusinkiewicz 2007)."""
+(``docs/feature-lines.md`` §4.4 and §4.9; DeCarlo et al. 2003, 2004; DeCarlo & Rusinkiewicz 2007)."""
 
 from __future__ import annotations
 

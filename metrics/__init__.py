@@ -2,7 +2,7 @@
 
 Every metric takes plain data (``(k, 3)`` polylines, arrays, floats) or a :class:`~meshlines.SurfaceCurve` and
 returns Python floats (or small arrays / named tuples where documented). The definitions follow
-``curve_smoothing.md`` §3.1 (κ_g, κ_g'/κ_g, d, d %), with supplementary metrics for robustness studies.
+``docs/method.md`` §3.1 (κ_g, κ_g'/κ_g, d, d %), with supplementary metrics for robustness studies.
 
 =====================================  =======================================================================
 :func:`total_curvature`                K = Σ|κ_i|, total discrete geodesic curvature (§2.3(d))

@@ -1,7 +1,7 @@
 """Total discrete geodesic curvature of a surface curve, and its ratio before and after smoothing.
 
 K(curve) = Σ_i |κ_i|, the sum of the absolute discrete geodesic curvatures (Polthier & Schmies) over the
-interior points of an open curve and over all points of a closed one (``curve_smoothing.md`` §2.3(d)). The
+interior points of an open curve and over all points of a closed one (``docs/method.md`` §2.3(d)). The
 metrics κ_g = K0 (initial curve), κ_g' = K' (smoothed curve) and the ratio K'/K0 are those of §3.1.
 """
 
@@ -37,7 +37,7 @@ def total_curvature(curve):
     Notes
     -----
     Delegates to :func:`meshlines.geometry.total_geodesic_curvature`, which implements
-    ``curve_smoothing.md`` §2.3(b)–(d): κ_i = ζ_i (unfolded turning angle) at an edge point and
+    ``docs/method.md`` §2.3(b)–(d): κ_i = ζ_i (unfolded turning angle) at an edge point and
     κ_i = (2π/θ)(θ/2 − θ_l) at a vertex point with angle sum θ and left side angle θ_l. The end points of an
     open curve carry no curvature. The sum is of absolute values, so K is the κ_g metric of §3.1.
 
@@ -106,7 +106,7 @@ def curvature_ratio(curve, initial):
 
     Notes
     -----
-    The ratio column κ_g'/κ_g of ``curve_smoothing.md`` §3.1, with K = Σ_i |κ_i| as in
+    The ratio column κ_g'/κ_g of ``docs/method.md`` §3.1, with K = Σ_i |κ_i| as in
     :func:`total_curvature` (§2.3(d)). Table 1 divides the means over 50 surfaces, mean(K')/mean(K0), which is
     what passing two means gives; a mean of per-surface ratios is a different statistic.
 

@@ -2,7 +2,7 @@
 
 Meant for comparing estimated principal curvatures (or mean/Gaussian curvature, or any per-vertex scalar or
 small vector field) with the analytic values of a synthetic surface, e.g. the polynomial height fields of
-``curve_smoothing.md`` §3.2 or a sphere with κ = 1/R.
+``docs/method.md`` §3.2 or a sphere with κ = 1/R.
 """
 
 from __future__ import annotations
@@ -77,7 +77,7 @@ def curvature_error(estimated, exact, *, weights=None, ignore_nan=False):
 
     relative_rms is NaN when ``exact`` vanishes on U (a planar surface has zero curvature); use ``rms``
     there. A supporting metric for the curvature estimates that drive feature lines and the synthetic
-    surfaces of ``curve_smoothing.md`` §3.2; it is not one of the §3.1 table metrics.
+    surfaces of ``docs/method.md`` §3.2; it is not one of the §3.1 table metrics.
 
     Examples
     --------

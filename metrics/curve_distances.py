@@ -10,7 +10,7 @@ curve half the weight**:
 
 They are the mean and the RMS of the same distance field under the same measure (half the normalised arc
 length of each curve), so mean ≤ RMS ≤ Hausdorff distance always holds. They complement the Hausdorff
-distance of ``curve_smoothing.md`` §3.1, which sees only the worst point.
+distance of ``docs/method.md`` §3.1, which sees only the worst point.
 """
 
 from __future__ import annotations
@@ -73,7 +73,7 @@ def mean_distance(A, B, *, tol=None):
     exact integral of a step function g that equals d(·, B) at each piece's midpoint; since d(·, B) is
     1-Lipschitz, |d − g| ≤ tol / 2 everywhere, so the mean is within tol / 2 (in fact tol / 4) of the exact
     value. A polyline of length 0 has no arc-length measure and is replaced by its point (a Dirac measure).
-    This is a supplementary metric next to the Hausdorff distance of ``curve_smoothing.md`` §3.1.
+    This is a supplementary metric next to the Hausdorff distance of ``docs/method.md`` §3.1.
 
     Examples
     --------
@@ -121,7 +121,7 @@ def rms_distance(A, B, *, tol=None):
     RMS is within tol / 2 of the exact value. Averaging the squares (rather than the two directed RMS values)
     makes this the RMS of the same distance field whose mean is :func:`mean_distance`, so
     ``mean_distance ≤ rms_distance ≤ hausdorff_distance`` (Jensen). Supplementary to
-    ``curve_smoothing.md`` §3.1.
+    ``docs/method.md`` §3.1.
 
     Examples
     --------

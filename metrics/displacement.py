@@ -1,7 +1,7 @@
 """Largest displacement of the curve points relative to their allowable radius.
 
 Each point i of a smoothed curve carries an origin o_i (the position of its initial vertex) and a radius T_i,
-the maximum k-neighbourhood distance of ``curve_smoothing.md`` §2.6. The per-point allowable-region test is
+the maximum k-neighbourhood distance of ``docs/method.md`` §2.6. The per-point allowable-region test is
 ‖x_i − o_i‖ ≤ T_i; this metric reports max_i ‖x_i − o_i‖ / T_i, which is ≤ 1 exactly when every point respects
 its region.
 """
@@ -56,7 +56,7 @@ def max_relative_displacement(positions, origins, radii):
 
     Notes
     -----
-    ``curve_smoothing.md`` §2.6 stores for every point its origin o_i = x_{v_i} and radius
+    ``docs/method.md`` §2.6 stores for every point its origin o_i = x_{v_i} and radius
     T_i = max_{u ∈ N_k(v_i)} ‖x_u − x_{v_i}‖ and tests ‖x(p_i) − o_i‖ ≤ T_i per point (split points copy both,
     merged points take the largest T). The metric is the largest of the normalised displacements, so it
     measures how close the smoothed curve comes to violating the abort criterion of §2.11.

@@ -1,6 +1,6 @@
 """Hausdorff distance relative to the straightest-geodesic result, in percent.
 
-``curve_smoothing.md`` §3.1 reports d % = 100 · d(t) / d(t = 0): the Hausdorff distance between initial and
+``docs/method.md`` §3.1 reports d % = 100 · d(t) / d(t = 0): the Hausdorff distance between initial and
 smoothed curve at target ratio t, relative to the distance reached with t = 0 (the straightest geodesic),
 within the same (#iteration, δ, noise) group. The t = 0 row is therefore 100 by definition.
 """
@@ -44,7 +44,7 @@ def distance_percent(d, d_geodesic):
 
     Notes
     -----
-    The d % column of ``curve_smoothing.md`` §3.1. Table 1 computes it from the group means,
+    The d % column of ``docs/method.md`` §3.1. Table 1 computes it from the group means,
     100 · mean(d(t)) / mean(d(0)); pass means to reproduce it. For whole result tables use
     :func:`distance_percent_by_group`.
 
@@ -122,7 +122,7 @@ def distance_percent_by_group(values, groups, is_reference):
 
     Notes
     -----
-    The d % column of ``curve_smoothing.md`` §3.1 for a whole table. Groups are found with
+    The d % column of ``docs/method.md`` §3.1 for a whole table. Groups are found with
     :func:`numpy.unique` (with a hashing fallback for unorderable labels), the reference count per group with
     :func:`numpy.bincount`, and the division is one vectorised operation.
 

@@ -2,7 +2,7 @@
 
 For compact sets A, B ⊂ R³ the directed Hausdorff distance is h(A, B) = sup_{a∈A} d(a, B) with
 d(a, B) = min_{b∈B} ‖a − b‖, and the (symmetric) Hausdorff distance is H(A, B) = max(h(A, B), h(B, A)).
-Here A and B are polylines taken as point sets, i.e. the union of their segments (``curve_smoothing.md`` §3.1,
+Here A and B are polylines taken as point sets, i.e. the union of their segments (``docs/method.md`` §3.1,
 the metric d of Table 1).
 """
 
@@ -33,7 +33,7 @@ def directed_hausdorff_distance(A, B, *, tol=None, h=None):
         Sampling step on A, > 0. The result is within ``tol / 2`` of the exact value (see Notes). Default:
         1e-3 × the diagonal of the bounding box of A ∪ B.
     h : float, optional
-        Grid spacing of the protocol in ``curve_smoothing.md`` §3.1; sets ``tol = h / 20``. Pass at most one
+        Grid spacing of the protocol in ``docs/method.md`` §3.1; sets ``tol = h / 20``. Pass at most one
         of ``tol`` and ``h``.
 
     Returns
@@ -86,7 +86,7 @@ def hausdorff_distance(A, B, *, tol=None, h=None):
         Sampling step on both polylines, > 0; the result is within ``tol / 2`` of the exact value. Default:
         1e-3 × the diagonal of the bounding box of A ∪ B.
     h : float, optional
-        Grid spacing; sets ``tol = h / 20`` as in ``curve_smoothing.md`` §3.1 (h = 0.05 there, so
+        Grid spacing; sets ``tol = h / 20`` as in ``docs/method.md`` §3.1 (h = 0.05 there, so
         tol = 0.0025). Pass at most one of ``tol`` and ``h``.
 
     Returns
@@ -102,7 +102,7 @@ def hausdorff_distance(A, B, *, tol=None, h=None):
 
     Notes
     -----
-    Implements d of ``curve_smoothing.md`` §3.1,
+    Implements d of ``docs/method.md`` §3.1,
 
         H(A, B) = max( sup_{a∈A} min_{b∈B} ‖a − b‖, sup_{b∈B} min_{a∈A} ‖a − b‖ ),
 

@@ -2,7 +2,7 @@
 
 L(curve) is the Euclidean length of the polyline, Σ_i ‖x_{i+1} − x_i‖, including the closing segment of a
 closed curve. Smoothing a curve on a surface shortens it, so the ratio is a cheap companion to the curvature
-ratio of ``curve_smoothing.md`` §3.1.
+ratio of ``docs/method.md`` §3.1.
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ def length_ratio(curve, initial):
     -----
     L = Σ_{i=0}^{k−2} ‖x_{i+1} − x_i‖ over the polyline x_0 … x_{k−1} (closing point repeated for closed
     curves). The ratio is invariant under rigid motions and scales by s under a scaling of ``curve`` by s.
-    Supplementary to the metrics of ``curve_smoothing.md`` §3.1.
+    Supplementary to the metrics of ``docs/method.md`` §3.1.
 
     Examples
     --------

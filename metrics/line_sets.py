@@ -3,7 +3,7 @@
 A *line set* is a finite union of straight segments, given as a :class:`~meshlines.lines.LineSet` (its
 ``positions``, ``(s, 2, 3)``) or as a plain ``(s, 2, d)`` array of segment end points with ``d = 3`` (object
 space) or ``d = 2`` (image space, e.g. pixel coordinates). Segments need not be chained or ordered; the metrics
-see the set as a point set with its arc-length measure (``feature_lines.md`` §2, "Output": one segment per face,
+see the set as a point set with its arc-length measure (``docs/feature-lines.md`` §2, "Output": one segment per face,
 optionally chained into polylines). Zero-length segments carry no arc length and are ignored, except by
 :func:`fragment_statistics`, which counts them as the extraction chained them.
 
@@ -491,7 +491,7 @@ def line_precision_recall(candidate, reference, *, tol=0.01, scale="reference"):
     not rotation invariant, so compare rotated data with a numeric or Mesh scale.
 
     This is the line-set counterpart of edge-detection precision/recall with a distance tolerance, used for
-    the feature-line requirements of ``feature_lines.md`` §1.3 (smoothing, filtering) on the segment output
+    the feature-line requirements of ``docs/feature-lines.md`` §1.3 (smoothing, filtering) on the segment output
     of §2.
 
     References
@@ -565,7 +565,7 @@ def line_chamfer_distance(A, B, *, spacing=1e-3, scale="union"):
     the composite trapezoid rule. Since d(·, B) is 1-Lipschitz, the result is within h / 2 of the exact value
     (exact when d(·, B) is affine along each piece, e.g. constant). The value is symmetric in A and B and, for
     an absolute spacing, invariant under rigid motions. It is not a metric (no triangle inequality).
-    Supplementary metric for the feature-line requirements of ``feature_lines.md`` §1.3 on the segments of
+    Supplementary metric for the feature-line requirements of ``docs/feature-lines.md`` §1.3 on the segments of
     §2.
 
     References
@@ -626,7 +626,7 @@ def line_hausdorff_distance(A, B, *, spacing=1e-3, scale="union"):
     the sampled maximum is a lower bound at most h / 2 too small, and exact when the supremum is attained at a
     sample (e.g. at a segment end point). Symmetric; satisfies the triangle inequality (up to the sampling
     bound); invariant under rigid motions for an absolute spacing. Supplementary metric for
-    ``feature_lines.md`` §1.3 on the segments of §2.
+    ``docs/feature-lines.md`` §1.3 on the segments of §2.
 
     References
     ----------
@@ -697,7 +697,7 @@ def fragment_statistics(lines):
     at junctions). For a plain array, segments are chained where their end points have exactly equal
     coordinates, by the same rule: chains stop at points shared by more than two segments, so a "T" is three
     fragments and a closed loop one. Zero-length segments are kept here (each is a fragment unless chained).
-    Many short fragments at equal total length indicate noisy, flickering lines (``feature_lines.md`` §1.3,
+    Many short fragments at equal total length indicate noisy, flickering lines (``docs/feature-lines.md`` §1.3,
     items 1 and 3; the polylines of §2).
 
     Examples
@@ -763,7 +763,7 @@ def line_robustness(clean, noisy, *, tol=0.01, scale="reference", spacing=1e-3):
     -----
     A thin wrapper: :func:`line_precision_recall` (noisy as candidate, clean as reference),
     :func:`line_chamfer_distance` and :func:`line_hausdorff_distance` with one length scale. It measures the
-    smoothing requirement of ``feature_lines.md`` §1.3 item 1: third-order lines on noisy meshes give
+    smoothing requirement of ``docs/feature-lines.md`` §1.3 item 1: third-order lines on noisy meshes give
     spurious lines (low precision) and broken lines (low recall). The noise must not move the mesh so much
     that the comparison is dominated by the displacement itself; compare with the noise amplitude.
 
@@ -811,7 +811,7 @@ def project_lines(lines, camera):
     points projects the whole segment (for perspective, if it lies in front of the eye). Occlusion is not
     handled: pass only the visible lines. The image-space metrics are the functions of this module applied to
     the result, e.g. to compare an image-space baseline's pixel edges with projected object-space lines
-    (``feature_lines.md`` §2, "Visibility"; pass ``scale=1.0`` for tolerances in pixels).
+    (``docs/feature-lines.md`` §2, "Visibility"; pass ``scale=1.0`` for tolerances in pixels).
 
     Examples
     --------
@@ -868,7 +868,7 @@ def frame_change(lines0, lines1, *, camera=None, tol=0.01, scale="reference", sp
 
     Notes
     -----
-    Frame coherence (``feature_lines.md`` §1.3 item 2: lines must not pop in or out between frames) is
+    Frame coherence (``docs/feature-lines.md`` §1.3 item 2: lines must not pop in or out between frames) is
     measured by comparing the lines of consecutive frames **as drawn on the same object**: in object space by
     default, or in the image of one common camera. Both are 0 (perfect) for view-independent lines (ridges,
     creases), whatever the camera motion. Projecting each set with its *own* camera would instead count the
@@ -953,7 +953,7 @@ def frame_coherence(
 
     Notes
     -----
-    Implements a measurement of ``feature_lines.md`` §1.3 item 2 ("lines must not pop in or out between
+    Implements a measurement of ``docs/feature-lines.md`` §1.3 item 2 ("lines must not pop in or out between
     frames"). For view-dependent lines (contours, suggestive contours, apparent ridges, §1.2) the change
     should shrink with the angle; popping shows as an F1 well below 1 at small angles, or as a Hausdorff
     distance that does not shrink. View-independent lines give F1 = 1 and zero distances at every angle.

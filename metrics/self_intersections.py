@@ -134,7 +134,7 @@ def count_self_intersections(curve, *, tol=None, closed=None):
     returns the piece pairs whose midpoints are within ℓ + tol, which contain every pair of pieces within tol.
     Narrow phase: the exact segment-to-segment distance (the minimum of a convex quadratic over the parameter
     square, checked at its interior critical point and on the four edges). A 10 000-segment curve takes a few
-    hundredths of a second. Supplementary to the metrics of ``curve_smoothing.md`` §3.1.
+    hundredths of a second. Supplementary to the metrics of ``docs/method.md`` §3.1.
 
     Examples
     --------

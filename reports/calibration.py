@@ -1,7 +1,7 @@
 """Calibration of the reconstructed method against the published Table 1: score, rank and report variants.
 
 The method sections of the source were not available, so several parts of ``lawonn2014`` are reconstruction
-choices (``curve_smoothing.md`` §2.15), and so are the initial curve and the noise protocol of the synthetic
+choices (``docs/method.md`` §2.15), and so are the initial curve and the noise protocol of the synthetic
 experiment (§3.2–3.3). The ``calibration`` study runs the Table 1 protocol for a grid of such choices; this
 module turns its results table into a ranking.
 

@@ -28,7 +28,7 @@ def paper_table1():
 
     Notes
     -----
-    ``curve_smoothing.md`` §4. Each published row averages 50 random cubic surfaces; the values are
+    ``docs/method.md`` §4. Each published row averages 50 random cubic surfaces; the values are
     rounded to two decimals. Row 12 prints a ratio of 0.04 although 0.32/14.17 = 0.023 (§3.1).
 
     References

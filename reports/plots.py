@@ -209,7 +209,7 @@ def plot_convergence(
     -----
     With several runs per label, each run is extended with its last value up to the longest run (a run that
     stopped early keeps its curve), the mean is drawn as a line and the range between the smallest and largest
-    run as a band. §3.1 of ``curve_smoothing.md``: convergence means reaching K'/K0 ≈ t.
+    run as a band. §3.1 of ``docs/method.md``: convergence means reaching K'/K0 ≈ t.
 
     Examples
     --------
@@ -332,7 +332,7 @@ def plot_pareto(
 
     Notes
     -----
-    This is the comparison of the smoothing method with the spline baseline (``curve_smoothing.md`` §5.2
+    This is the comparison of the smoothing method with the spline baseline (``docs/method.md`` §5.2
     step 8): lower is smoother, further left is closer to the initial curve. Configurations that no other
     configuration beats on both axes (the Pareto front of the means) are joined by a dashed line. Colours:
     ``lawonn2014`` green, spline baselines blue, others from a fixed cycle.

@@ -1,6 +1,6 @@
 """The Table 1 scorecard: does each row of our Table 1 reproduce the paper's, under stated tolerances?
 
-Three tolerances, per row of Table 1 (``curve_smoothing.md`` §4; the paper's values are
+Three tolerances, per row of Table 1 (``docs/method.md`` §4; the paper's values are
 :func:`~meshlines.reports.paper_table1`):
 
 * **K'/K0** (the paper's κ_g'/κ_g column; ours is mean K' / mean K0, as the paper defines it): within

@@ -361,7 +361,7 @@ def table1_comparison(rows, *, method="lawonn2014", fields=None, confidence=0.95
 
     Notes
     -----
-    ``curve_smoothing.md`` §3.1 and §4, per (n, t, δ, γp, γg) group of N surfaces:
+    ``docs/method.md`` §3.1 and §4, per (n, t, δ, γp, γg) group of N surfaces:
 
     * κ_g = mean K0 and κ_g' = mean K, with t-intervals;
     * κ_g'/κ_g = mean K / mean K0, as the paper's column; its interval is the delta-method t-interval of a

@@ -11,14 +11,14 @@ Built-in factories
     A tiny sine-wave height field on a regular grid with a zig-zag vertex path; needs only numpy and the core,
     so the study engine can be tested without the dataset generators.
 ``cubic_polynomial``
-    The random cubic height fields of Table 1 (``curve_smoothing.md`` §3.2–3.3), built by
+    The random cubic height fields of Table 1 (``docs/method.md`` §3.2–3.3), built by
     :mod:`meshlines.datasets_gen`: coefficients from U[−δ, δ], optional parametric and geometric noise, and a
     fixed initial vertex path.
 ``real_mesh``
     A mesh file from the shared real-mesh folder with a Dijkstra curve through given control vertices; skipped
     with a reason when the folder or the file is absent.
 
-Factories of the paper's figures (``curve_smoothing.md`` §1.3 and §3.4; used by the built-in studies
+Factories of the paper's figures (``docs/method.md`` §1.3 and §3.4; used by the built-in studies
 ``convergence``, ``robustness``, ``benchmark-meshes``, ``anatomical``, ``spline-comparison`` and ``gallery``):
 
 ``cubic_curve``
@@ -78,7 +78,7 @@ class Problem:
         The initial curve on ``mesh``.
     h : float or None
         Grid spacing when the mesh is a regular grid (sets the Hausdorff sampling step to h / 20, as in
-        ``curve_smoothing.md`` §3.1); ``None`` otherwise.
+        ``docs/method.md`` §3.1); ``None`` otherwise.
     info : dict
         Small plain facts about the problem (numbers, strings) passed to the method's ``skip`` hook.
     data : dict
@@ -296,7 +296,7 @@ def cubic_polynomial(
         Grid vertices per side (41 gives the spacing 0.05 of Table 1).
     fix_curve : bool, optional
         Keep the initial path's vertices out of the noise (the Fig. 19 protocol); Table 1 moves all vertices
-        (``curve_smoothing.md`` §3.2), the default.
+        (``docs/method.md`` §3.2), the default.
 
     Returns
     -------
@@ -518,7 +518,7 @@ _register_fold_metrics()
 
 
 # ============================================================================================================
-# Factories of the paper's experiments (Figs. 18-23 of the dissertation, ``curve_smoothing.md`` §1.3, §3.4)
+# Factories of the paper's experiments (Figs. 18-23 of the dissertation, ``docs/method.md`` §1.3, §3.4)
 #
 # Conventions shared by the factories below:
 # * the curve is drawn the way the method's users draw it: control vertices joined by shortest edge paths
@@ -667,7 +667,7 @@ def cubic_curve(
         Draws the coefficients (unless ``surface_seed`` is given), then the random control vertices, then
         the parametric and the geometric noise, in this order.
     delta : float, optional
-        Coefficients A…G ~ U[−δ, δ] (``curve_smoothing.md`` §3.2).
+        Coefficients A…G ~ U[−δ, δ] (``docs/method.md`` §3.2).
     n : int, optional
         Grid vertices per side (41: spacing 0.05).
     control : str or list of [x, y], optional

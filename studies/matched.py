@@ -2,7 +2,7 @@
 
 The source compares the smoothing method with a B-spline fit and notes that "the spline curve is slightly
 closer to the initial curve"; a fair comparison therefore fixes the distance and compares the smoothness
-(``curve_smoothing.md`` §5.2, step 8). :class:`BSplineMatched` does this inside one trial:
+(``docs/method.md`` §5.2, step 8). :class:`BSplineMatched` does this inside one trial:
 
 1. run ``lawonn2014`` on the trial's mesh and curve with the entry's ``t``, ``tau``, ``iterations`` and
    ``rings`` (every other smoothing parameter at the registry default), exactly the configuration the study

@@ -10,7 +10,7 @@ not provide is ``None``.
 ``K``                      the same for the result curve
 ``ratio``                  K / K0 (:func:`~meshlines.metrics.curvature_ratio`)
 ``hausdorff``              Hausdorff distance initial ↔ result, sampling step h / 20 when the grid spacing h
-                           is known (``curve_smoothing.md`` §3.1)
+                           is known (``docs/method.md`` §3.1)
 ``length_ratio``           L' / L0
 ``max_rel_displacement``   max_i ‖x_i − o_i‖ / T_i (needs ``result.origins`` and ``result.radii``)
 ``self_intersections``     number of touching or crossing pairs of non-adjacent segments of the result

@@ -1,4 +1,4 @@
-"""Initial curves of the synthetic experiment (curve_smoothing.md §3.3)."""
+"""Initial curves of the synthetic experiment (docs/method.md §3.3)."""
 
 import json
 from pathlib import Path

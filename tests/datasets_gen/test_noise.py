@@ -1,4 +1,4 @@
-"""Noise generators: bounds, fixed vertices, determinism (curve_smoothing.md §3.2)."""
+"""Noise generators: bounds, fixed vertices, determinism (docs/method.md §3.2)."""
 
 import numpy as np
 import pytest

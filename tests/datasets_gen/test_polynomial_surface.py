@@ -1,4 +1,4 @@
-"""Known-answer tests for the cubic height fields (curve_smoothing.md §3.2)."""
+"""Known-answer tests for the cubic height fields (docs/method.md §3.2)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Tests of the discrete geodesic curvature (``curve_smoothing.md`` §2.3): analytic results and oracles.
+"""Tests of the discrete geodesic curvature (``docs/method.md`` §2.3): analytic results and oracles.
 
 Sign convention under test (see :mod:`meshlines.geometry`): κ > 0 for a left turn, i.e. counter-clockwise
 seen from the side the face normals point to, so that a closed curve running counter-clockwise around a

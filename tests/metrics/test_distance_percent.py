@@ -7,7 +7,7 @@ from meshlines.metrics import distance_percent, distance_percent_by_group
 
 
 def test_table_one_values():
-    # curve_smoothing.md §3.1 [CHECKED]: 0.82 / 1.40 = 58.57 %, 0.82 / 3.86 = 21.24 %, 0.41 / 3.92 = 10.46 %
+    # docs/method.md §3.1 [CHECKED]: 0.82 / 1.40 = 58.57 %, 0.82 / 3.86 = 21.24 %, 0.41 / 3.92 = 10.46 %
     assert distance_percent(0.82, 1.40) == pytest.approx(58.5714, abs=1e-4)
     assert distance_percent(0.82, 3.86) == pytest.approx(21.2435, abs=1e-4)
     assert distance_percent(0.41, 3.92) == pytest.approx(10.4592, abs=1e-4)
