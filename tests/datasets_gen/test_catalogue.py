@@ -51,7 +51,8 @@ def test_unknown_name():
 def test_default_root_finds_every_file():
     for m in real_mesh_catalogue():
         assert m.exists, m.file
-        assert find_real_mesh(m.name) == ROOT / m.file
+        # resolved: the folder may be reached through a symlink (the search path resolves it)
+        assert find_real_mesh(m.name).resolve() == (ROOT / m.file).resolve()
 
 
 @needs_shared
