@@ -25,7 +25,8 @@ def warm_up():
     m = icosphere(2)
     solver = CurveSmoother(m)
     for closed, picks in ((False, [0, 40, 100]), (True, [0, 40, 100])):
-        solver.smooth(dijkstra_curve(m, picks, closed=closed), t=0.1, iterations=5)
+        # the raw path (hairpin kept): the hairpin removal (H2b) is compiled and run as well, quietly
+        solver.smooth(dijkstra_curve(m, picks, closed=closed, hairpins="keep"), t=0.1, iterations=5)
     solver.smooth(dijkstra_curve(m, [0, 100]), t=0.0, iterations=2, straighten="sleeve")
     t = torus(24, 12)
     from meshlines import _kernels
