@@ -16,7 +16,7 @@ $(BIN)/python:
 
 $(STAMP): $(BIN)/python pyproject.toml requirements/constraints.txt
 	$(BIN)/python -m pip install --quiet -c requirements/constraints.txt -e ".[dev]"
-	$(BIN)/python -m meshlines._warmup  # compile and cache the numba kernels once (about 30 s)
+	$(BIN)/python -m meshlines._warmup  # compile and cache the numba kernels once (about 90 s)
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 
