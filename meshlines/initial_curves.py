@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 import numpy as np
 from scipy.sparse import csgraph
 
-from ._validation import check_int
+from ._validation import check_choice, check_int
 from .surface_curve import CurveError, SurfaceCurve, SurfacePoint
 
 if TYPE_CHECKING:
@@ -206,8 +206,7 @@ def dijkstra_curve(
         raise ValueError(f"control_vertices: need at least {need} vertices, got {len(cv)}")
     for i, v in enumerate(cv):
         _check_vertex(mesh, v, f"control_vertices[{i}]")
-    if hairpins not in HAIRPINS:
-        raise ValueError(f"hairpins: unknown option {hairpins!r}; expected one of {', '.join(HAIRPINS)}")
+    hairpins = check_choice(hairpins, HAIRPINS, name="hairpins")
     legs = list(zip(cv[:-1], cv[1:])) + ([(cv[-1], cv[0])] if closed else [])
     path = [cv[0]]
     picks = [(0, 0)]

@@ -126,8 +126,9 @@ def _run(args):
         "seconds": res.seconds,
         "params": res.params,
     }
-    if args.t == 0:
-        summary["geodesic_gap"] = res.geodesic_gap.gap
+    gap = res.geodesic_gap if args.t == 0 else None  # computed once: a pass over the curve
+    if gap is not None:
+        summary["geodesic_gap"] = gap.gap
     if args.out:
         res.curve.to_json(args.out, method="lawonn2014", **{k: v for k, v in summary.items() if k != "mesh"})
     if args.vtk:
@@ -146,11 +147,14 @@ def _run(args):
         f"length               {_fmt(curve.length)} -> {_fmt(res.curve.length)}",
         f"stopped              {res.reason} after {res.iterations} iterations ({_fmt(res.seconds)} s)",
     )
-    if args.t == 0:
-        g = res.geodesic_gap
+    if gap is not None:
         echo(
-            f"geodesic gap         {_fmt(g.gap)} rad ("
-            + ("certified locally shortest" if g.certified else f"not a geodesic; worst at point {g.worst}")
+            f"geodesic gap         {_fmt(gap.gap)} rad ("
+            + (
+                "certified locally shortest"
+                if gap.certified
+                else f"not a geodesic; worst at point {gap.worst}"
+            )
             + ")"
         )
     for f in (args.out, args.vtk, args.history):

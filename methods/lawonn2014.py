@@ -599,13 +599,12 @@ def _check_pinned(pinned, curve):
             )
         return tuple(sorted(set(curve.picks)))
     try:
-        idx = [int(k) for k in pinned]
-    except (TypeError, ValueError) as e:
+        items = list(pinned)
+    except TypeError as e:
         raise TypeError(
             f"pinned: expected None, 'picks' or a sequence of point indices, got {pinned!r}"
         ) from e
-    if any(not float(k).is_integer() for k in pinned):
-        raise TypeError(f"pinned: point indices must be integers, got {list(pinned)}")
+    idx = [check_int(k, name=f"pinned[{i}]") for i, k in enumerate(items)]
     bad = [k for k in idx if not 0 <= k < len(curve)]
     if bad:
         raise ValueError(f"pinned: point indices {bad} out of range [0, {len(curve)})")

@@ -7,6 +7,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from meshlines._validation import check_in_range
 from meshlines.geometry import angular_coordinate, geodesic_curvature
 from meshlines.surface_curve import EDGE, VERTEX
 
@@ -70,8 +71,7 @@ def geodesic_gap(curve, *, fixed=None, tol=1e-6):
     >>> geodesic_gap(dijkstra_curve(m, [0, 4])).certified  # a straight row of the grid
     True
     """
-    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol >= 0):
-        raise ValueError(f"tol: expected a finite float >= 0, got {tol!r}")
+    tol = check_in_range(tol, 0.0, None, name="tol")
     mesh, pts, n, closed = curve.mesh, curve.points, len(curve), curve.closed
     held = np.zeros(n, bool)
     if fixed is not None:
@@ -108,4 +108,4 @@ def geodesic_gap(curve, *, fixed=None, tol=1e-6):
     free = ~held & np.isfinite(gaps)
     worst = int(np.flatnonzero(free)[np.argmax(gaps[free])]) if free.any() else -1
     gap = float(gaps[worst]) if worst >= 0 else 0.0
-    return GeodesicGap(gap, gaps, worst, bool(gap <= tol), float(tol))
+    return GeodesicGap(gap, gaps, worst, bool(gap <= tol), tol)

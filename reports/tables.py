@@ -84,16 +84,23 @@ def _tq(confidence, df):
     return float(stats.t.ppf(0.5 + confidence / 2.0, df))
 
 
+def _finite_sample(x):
+    """The finite values of ``x`` as an array, and the (mean, sd, n, low, high) result when there are fewer
+    than two (no interval), else None."""
+    x = np.asarray([v for v in x if math.isfinite(v)], dtype=float)
+    if x.size == 0:
+        return x, (math.nan, math.nan, 0, math.nan, math.nan)
+    if x.size == 1:
+        return x, (float(x[0]), math.nan, 1, math.nan, math.nan)
+    return x, None
+
+
 def _mean_ci(x, confidence):
     """(mean, sd, n, low, high) of the finite values of ``x``; t-interval with n - 1 degrees of freedom."""
-    x = np.asarray([v for v in x if math.isfinite(v)], dtype=float)
-    n = int(x.size)
-    if n == 0:
-        return math.nan, math.nan, 0, math.nan, math.nan
-    mean = float(x.mean())
-    if n == 1:
-        return mean, math.nan, 1, math.nan, math.nan
-    sd = float(x.std(ddof=1))
+    x, short = _finite_sample(x)
+    if short is not None:
+        return short
+    n, mean, sd = int(x.size), float(x.mean()), float(x.std(ddof=1))
     half = _tq(confidence, n - 1) * sd / math.sqrt(n)
     return mean, sd, n, mean - half, mean + half
 
@@ -119,14 +126,10 @@ def _bootstrap_ci(x, confidence, *, lo=0.0, hi=1.0, resamples=4000, seed=0):
     >>> (m, n, a, b)
     (0.5, 2, 0.0, 1.0)
     """
-    x = np.asarray([v for v in x if math.isfinite(v)], dtype=float)
-    n = int(x.size)
-    if n == 0:
-        return math.nan, math.nan, 0, math.nan, math.nan
-    mean = float(x.mean())
-    if n == 1:
-        return mean, math.nan, 1, math.nan, math.nan
-    sd = float(x.std(ddof=1))
+    x, short = _finite_sample(x)
+    if short is not None:
+        return short
+    n, mean, sd = int(x.size), float(x.mean()), float(x.std(ddof=1))
     rng = np.random.default_rng(seed)
     means = x[rng.integers(0, n, size=(resamples, n))].mean(axis=1)
     a = (1.0 - confidence) / 2.0
