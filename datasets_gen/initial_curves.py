@@ -54,7 +54,7 @@ _STAIRCASES = {"diagonal": ("hd", 18), "orthogonal": ("hV", 10)}
 
 # name -> (pattern, repeats); "reference47" is the stored 47-vertex curve.
 _TABLE1_VARIANTS = {
-    "hhdd9": ("hhdd", 9),  # default, spec §3.3 recommendation
+    "hhdd9": ("hhdd", 9),  # default, docs/method.md §3.3
     "hd9": ("hd", 9),  # 18-edge 45° staircase
     "hV5": ("hV", 5),  # 10-edge 90° staircase
     "hhd12": ("hhd", 12),
@@ -162,16 +162,16 @@ def zigzag_path(pattern="hhdd", repeats=9, *, start=None, n=41, diagonal="same")
 
 
 def staircase_path(kind="diagonal", *, n_edges=None, start=None, n=41):
-    """The two fixed staircases of spec §3.3.
+    """The two fixed staircases of the Table 1 calibration (``docs/method.md`` §3.3).
 
     Parameters
     ----------
     kind : {'diagonal', 'orthogonal'}, optional
         ``'diagonal'``: edges alternating +x and diagonal (+x, +y), 18 by default, 17 interior vertices each
-        turning by 45° (K0 ≈ 13.34 rad in the spec's calibration). ``'orthogonal'``: edges alternating +x and
+        turning by 45° (K0 ≈ 13.34 rad on the clean grid). ``'orthogonal'``: edges alternating +x and
         −y, 10 by default, 9 turns of 90° across the diagonals (K0 ≈ 14.15 rad).
     n_edges : int, optional
-        Number of edges (≥ 1); the pattern is truncated after that many steps (the spec also tried 17).
+        Number of edges (≥ 1); the pattern is truncated after that many steps (17 was also tried).
     start : (int, int), optional
         First vertex (i0, j0); default centred.
     n : int, optional
@@ -221,8 +221,8 @@ def table1_reference_path(n=41):
     Notes
     -----
     A Dijkstra edge path through (−0.7, −0.3), (0, 0.5), (0.7, −0.3) computed once on the flat grid. It
-    matches Table 1's K0 column but moves 7–17·10⁻² under smoothing (the paper: at most 3.9·10⁻²), so the
-    spec keeps it as a counter-example for the calibration study, not as the default (spec §3.3).
+    matches Table 1's K0 column but moves 7–17·10⁻² under smoothing (the paper: at most 3.9·10⁻²), so it
+    is kept as a counter-example for the calibration study, not as the default (``docs/method.md`` §3.3).
 
     Examples
     --------
@@ -242,7 +242,7 @@ def table1_initial_path(variant="hhdd9", *, n=41):
     variant : str, optional
         ``'hhdd9'`` (default): (h h d d) × 9, 36 edges, centred in the domain from (i, j) = (2, 11) to
         (38, 29). Other names: ``'hd9'`` (the 18-edge 45° staircase), ``'hV5'`` (the 10-edge 90° staircase),
-        ``'hhd12'``, ``'hhhddd6'``, ``'hhvv7'`` (the other zig-zag families of spec §3.3), and
+        ``'hhd12'``, ``'hhhddd6'``, ``'hhvv7'`` (the other zig-zag families of ``docs/method.md`` §3.3), and
         ``'reference47'`` (:func:`table1_reference_path`).
     n : int, optional
         Grid vertices per side.
@@ -254,7 +254,7 @@ def table1_initial_path(variant="hhdd9", *, n=41):
 
     Notes
     -----
-    Why (h h d d) × 9 is the default: spec §3.3's recommendation. Table 1's K0 barely varies across rows, so
+    Why (h h d d) × 9 is the default (``docs/method.md`` §3.3). Table 1's K0 barely varies across rows, so
     the paper's curve is a fixed vertex path; its t = 0 result stays within d ≈ 0.04 of the initial curve, so
     the curvature must cancel locally (a zig-zag around a nearly straight course). Of the tested families
     (h h d d) × 9 is closest on clean K0 (13.24 vs 13.4), on geometric-noise K0 and on the chord distance
@@ -292,7 +292,7 @@ def random_control_vertices(n_points, *, rng=None, n=41, margin=4):
     -------
     (n_points,) ndarray of int64
         Vertex indices ``j * n + i`` in drawing order; join consecutive ones with shortest edge paths
-        (Dijkstra), as the source's users do (spec §3.3).
+        (Dijkstra), as the source's users do (``docs/method.md`` §3.3).
 
     Examples
     --------

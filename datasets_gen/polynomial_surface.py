@@ -10,8 +10,8 @@ sampled on an n × n vertex grid over [−extent, extent]² (``docs/method.md`` 
 Grid indexing
 -------------
 Vertex (i, j) sits at x = −extent + h·i, y = −extent + h·j with h = 2·extent/(n − 1), and has index
-``j * n + i`` (x varies fastest), see :func:`grid_index`. This is the layout of
-``shared/reference/table1_initial_curve.json``.
+``j * n + i`` (x varies fastest), see :func:`grid_index`. This is the layout of the stored Table 1
+reference curve, ``meshlines/data/table1_initial_curve.json`` (``docs/method.md`` §3.3).
 
 Curvature sign convention (the same for every generator in :mod:`meshlines.datasets_gen`)
 --------------------------------------------------------------------------------------------

@@ -261,8 +261,9 @@ def farthest_point_picks(mesh, k, *, rng):
 
     Graph distance over the mesh edges (Euclidean lengths); the first pick is
     ``numpy.random.default_rng(rng).integers(n_vertices)``, each next one the vertex farthest from all
-    earlier picks (on its connected component). This is the rule of ``../shared/tools/fps_picks.py``, so a seed
-    gives the picks the project's reports quote (cow, seed 1: 1306, 2735, 2440, 2576).
+    earlier picks (on its connected component); ``docs/method.md`` §3.5. One definition for the studies, the
+    scripts and the tests, so a seed gives the picks the project's reports quote (cow, seed 1: 1306, 2735,
+    2440, 2576).
 
     Parameters
     ----------

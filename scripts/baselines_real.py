@@ -3,7 +3,7 @@
 self-intersections, K/K0 <= 1.
 
 For each mesh in the shared folder (``MESHLINES_SHARED_MESHES`` or ``../shared/meshes``), each seed, and both
-initial curves a user gets from four farthest-point picks (``../shared/tools/fps_picks.py``: graph distance
+initial curves a user gets from four farthest-point picks (``docs/method.md`` §3.5: graph distance
 over the edges, first pick ``default_rng(seed).integers(n_vertices)``) joined by Dijkstra: the default curve
 (``hairpins="prune"``: retraced spurs pruned) and the raw path (``hairpins="keep"``), run every baseline at
 its defaults and check
@@ -45,7 +45,7 @@ def shared_folder():
 
 
 def fps_picks(mesh, k, seed):
-    """Farthest-point picks exactly as ``../shared/tools/fps_picks.py`` computes them."""
+    """Farthest-point picks as ``docs/method.md`` §3.5 defines them."""
     from meshlines.initial_curves import farthest_point_picks
 
     return farthest_point_picks(mesh, k, rng=seed)

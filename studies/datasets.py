@@ -30,8 +30,8 @@ Factories of the paper's figures (``docs/method.md`` §1.3 and §3.4; used by th
 ``anatomical_loop``
     A bone or vessel phantom, or a shared anatomical mesh, with an aneurysm-neck style closed curve (Fig. 22).
 ``fps_curve``
-    A shared real mesh with the curve a user gets from farthest-point picks (the logic of
-    ``../shared/tools/fps_picks.py``, seeded by ``fps_seed``) joined by
+    A shared real mesh with the curve a user gets from farthest-point picks (``docs/method.md`` §3.5,
+    seeded by ``fps_seed``) joined by
     :func:`~meshlines.initial_curves.dijkstra_curve`.
 
 Register more with :func:`register_dataset`. Factories defined outside ``meshlines`` are imported by worker
@@ -639,7 +639,7 @@ def _subdivided(mesh, path):
 CUBIC_CONTROLS = {
     # the short curve of the convergence experiment (Fig. 18): one bend, about 20 grid edges
     "short": [[-0.4, -0.15], [0.0, 0.2], [0.4, -0.15]],
-    # a longer wave through five points (spec §3.3 calibration: K0 ≈ 13.6 on δ = 0.25 surfaces)
+    # a longer wave through five points (``docs/method.md`` §3.3: K0 ≈ 13.6 on δ = 0.25 surfaces)
     "wave": [[-0.8, 0.0], [-0.4, 0.25], [0.0, 0.0], [0.4, -0.25], [0.8, 0.0]],
 }
 
@@ -998,8 +998,8 @@ def anatomical_loop(
 
 
 def fps_picks(mesh, k, seed):
-    """``k`` farthest-point picks as ``../shared/tools/fps_picks.py`` computes them
-    (:func:`meshlines.initial_curves.farthest_point_picks` with ``rng=seed``)."""
+    """``k`` farthest-point picks (``docs/method.md`` §3.5): :func:`meshlines.initial_curves.farthest_point_picks`
+    with ``rng=seed``."""
     from meshlines.initial_curves import farthest_point_picks
 
     return farthest_point_picks(mesh, k, rng=seed)
@@ -1008,7 +1008,7 @@ def fps_picks(mesh, k, seed):
 def fps_curve(rng, *, mesh, fps_seed=0, k=4, hairpins="prune", closed=False, root=None, weld=None):
     """A shared real mesh with a Dijkstra curve through ``k`` farthest-point picks (seed ``fps_seed``).
 
-    The picks follow ``../shared/tools/fps_picks.py`` exactly (see :func:`fps_picks`), so a trial reproduces
+    The picks follow ``docs/method.md`` §3.5 (see :func:`fps_picks`), so a trial reproduces
     the curves the issues quote; ``rng`` is not used (the problem is fixed by ``fps_seed``).
 
     Parameters

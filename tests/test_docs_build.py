@@ -55,6 +55,87 @@ def test_cited_sections_exist():
     assert not missing, f"citations of sections that do not exist: {missing[:20]}"
 
 
+#: folders of the repository whose files are not the project's own text
+_SKIP_DIRS = {".venv", "build", "out", "results", ".git", "__pycache__", ".mypy_cache", ".pytest_cache",
+              ".hypothesis", "auto_examples", "_build", "meshlines.egg-info"}  # fmt: skip
+#: a file outside the repository: the specifications by name, or a path into the shared folder other than
+#: the real meshes (the documented real-mesh folder lookup reads ``../shared/meshes``)
+_OUTSIDE = re.compile(r"curve_smoothing\.md|feature_lines\.md|shared/(?!meshes\b)[\w./-]*\w")
+#: "spec §N" cites a section of a document that is not in the repository (cite docs/<page>.md §N)
+_SPEC_SECTION = re.compile(r"\bspecs? *§")
+#: files owned by work in progress that still cite the specifications outside the repository; each entry
+#: must still hold such a reference (remove it once the file is fixed)
+PENDING = {
+    "meshlines/diffgeo.py", "meshlines/lines.py", "meshlines/line_filters.py", "methods/lawonn2014.py",
+    "methods/lines_apparent.py", "methods/lines_creases.py", "methods/lines_demarcating.py",
+    "methods/lines_isophotes.py", "methods/lines_laplacian.py", "methods/lines_pel.py",
+    "methods/lines_principal.py", "methods/lines_ridges.py", "methods/lines_suggestive.py",
+    "scripts/real_curves.py",
+}  # fmt: skip
+
+
+def _own_text_files():
+    """(relative path, text) of the repository's source, configuration and documentation files."""
+    for path in sorted(ROOT.rglob("*")):
+        rel = path.relative_to(ROOT)
+        if _SKIP_DIRS & set(rel.parts[:-1]) or not path.is_file():
+            continue
+        if path.suffix in {".py", ".toml", ".md", ".json", ".rst", ".txt", ".cfg", ".ini"} or path.name in {
+            "Makefile",
+            "run",
+        }:
+            yield rel.as_posix(), path.read_text(encoding="utf-8", errors="replace")
+
+
+def _outside_references(rel, text):
+    """The references to files outside the repository in one file, as ``line: text`` strings."""
+    found = []
+    for i, line in enumerate(text.splitlines(), 1):
+        hits = _SPEC_SECTION.findall(line)
+        if not rel.startswith("tests/"):  # tests may read the shared references to compare package data
+            hits += _OUTSIDE.findall(line)
+        found += [f"{i}: {h}" for h in hits]
+    return found
+
+
+def test_no_reference_to_a_file_outside_the_repository():
+    """Docstrings, comments, TOML and docs cite the project's own docs/ pages, never the specifications
+    or other files of the shared folder (tests may still compare package data with the shared references,
+    and the real-mesh lookup reads ``../shared/meshes``)."""
+    me = Path(__file__).relative_to(ROOT).as_posix()
+    offenders, seen = {}, set()
+    for rel, text in _own_text_files():
+        if rel == me:
+            continue
+        refs = _outside_references(rel, text)
+        seen.add(rel)
+        if refs and rel not in PENDING:
+            offenders[rel] = refs[:5]
+    assert not offenders, f"references to files outside the repository: {offenders}"
+    fixed = sorted(
+        rel for rel in PENDING if rel not in seen or not _outside_references(rel, (ROOT / rel).read_text())
+    )
+    assert not fixed, f"no reference left in {fixed}: remove them from PENDING"
+
+
+def test_outside_reference_patterns():
+    assert _outside_references("metrics/x.py", "# see spec §3.3 and specs §2") == ["1: spec §", "1: specs §"]
+    assert _outside_references("studies/configs/a.toml", "# shared/reference/table1_paper.csv") == [
+        "1: shared/reference/table1_paper.csv"
+    ]
+    assert _outside_references("meshlines/x.py", "see ../shared/specs/curve_smoothing.md") == [
+        "1: shared/specs/curve_smoothing.md"
+    ]
+    assert _outside_references("README.md", "as feature_lines.md says") == ["1: feature_lines.md"]
+    assert _outside_references("scripts/x.py", "x = '../shared/tools/fps_picks.py'") == [
+        "1: shared/tools/fps_picks.py"
+    ]
+    # allowed: the real-mesh folder, the project's own pages, a test comparing with the shared reference
+    assert _outside_references("datasets_gen/c.py", "../shared/meshes/cow.off; docs/method.md §3.3") == []
+    assert _outside_references("tests/a/test_x.py", 'REF = "shared/reference/table1_paper.csv"') == []
+    assert _outside_references("tests/a/test_x.py", "# spec §2.10") == ["1: spec §"]
+
+
 def test_api_pages_cover_public_modules():
     """Every public kernel module and every role subpackage has an API page entry."""
     documented = set()

@@ -73,7 +73,8 @@ def test_default_zigzag(grid):
     ],
 )
 def test_variants_match_the_spec_table(grid, variant, points, turns, turn_angle, chord):
-    """Point counts and chord distances of spec §3.3's zig-zag table, turn counts from the patterns."""
+    """Point counts and chord distances of the zig-zag table of docs/method.md §3.3, turn counts from the
+    patterns."""
     s, edges = grid
     p = table1_initial_path(variant)
     assert p.size == points and _steps_are_edges(p, edges)
@@ -111,9 +112,13 @@ def test_reference_path(grid):
 
 @pytest.mark.skipif(not SHARED_REF.is_file(), reason="shared/reference folder not available")
 def test_packaged_reference_equals_shared_file():
+    """The packaged copy holds the shared file's data; only its status note cites the project's own docs."""
     packaged = Path(__file__).resolve().parents[2] / "meshlines" / "data" / "table1_initial_curve.json"
-    assert packaged.read_bytes() == SHARED_REF.read_bytes()
-    ij = np.array(json.loads(SHARED_REF.read_text())["grid_ij"])
+    ours, theirs = json.loads(packaged.read_text()), json.loads(SHARED_REF.read_text())
+    assert ours.pop("status").endswith("see docs/method.md section 3.3 in the repository.")
+    theirs.pop("status")
+    assert ours == theirs
+    ij = np.array(theirs["grid_ij"])
     np.testing.assert_array_equal(table1_reference_path(), ij[:, 1] * 41 + ij[:, 0])
 
 

@@ -506,7 +506,7 @@ def test_lemma2_shortcut_changes_nothing(seed):
 
 
 def test_closed_form_desired_crossing_matches_bisection():
-    """The circle construction of the desired point on the edge (spec §2.10) agrees with bisection."""
+    """The circle construction of the desired point on the edge (docs/method.md §2.10) agrees with bisection."""
     from meshlines.geometry import turning_angle_2d
     from meshlines.methods.lawonn2014 import _desired_crossing
 
