@@ -14,8 +14,13 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade "pip==26.3" "setuptools==84.2.1" "wheel==0.48.0"
 
+# setuptools ends every editable build with an informational notice (a 10-line "Editable installation."
+# warning about same-named folders in the working directory), which pip shows even with --quiet; it is not
+# about this project, so the build backend's warnings filter drops it (tests/test_packaging.py checks)
+EDITABLE_QUIET := PYTHONWARNINGS="ignore:Editable installation"
+
 $(STAMP): $(BIN)/python pyproject.toml requirements/constraints.txt
-	$(BIN)/python -m pip install --quiet -c requirements/constraints.txt -e ".[dev]"
+	$(EDITABLE_QUIET) $(BIN)/python -m pip install --quiet -c requirements/constraints.txt -e ".[dev]"
 	$(BIN)/python -m meshlines._warmup  # compile and cache the numba kernels once (about 90 s)
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)

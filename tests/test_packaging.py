@@ -1,5 +1,6 @@
 """Packaging: the role folders install as subpackages of ``meshlines`` only, in regular and editable installs."""
 
+import os
 import subprocess
 import sys
 import zipfile
@@ -105,3 +106,42 @@ def test_editable_install_maps_role_folders():
     for role in ROLES:
         with pytest.raises(ModuleNotFoundError):
             __import__(role)
+
+
+def _makefile_editable_filter():
+    """The ``PYTHONWARNINGS`` value the Makefile's install target gives the editable build."""
+    import re
+
+    text = (ROOT / "Makefile").read_text(encoding="utf-8")
+    m = re.search(r'^EDITABLE_QUIET := PYTHONWARNINGS="([^"]+)"$', text, re.M)
+    assert m, "the Makefile defines EDITABLE_QUIET"
+    assert re.search(r"^\t\$\(EDITABLE_QUIET\) \$\(BIN\)/python -m pip install --quiet .* -e ", text, re.M)
+    return m.group(1)
+
+
+def test_editable_build_log_is_clean_with_the_makefile_filter(tmp_path):
+    """The install command of the Makefile (``make demo``/``make test``) prints nothing: the editable build
+    emits setuptools' 10-line 'Editable installation.' notice, which pip shows even with ``--quiet``, and the
+    Makefile's warnings filter removes exactly that notice and nothing else the build reports."""
+    if not (ROOT / "pyproject.toml").exists():
+        pytest.skip("not running from a source checkout")
+    pytest.importorskip("setuptools")
+    code = "import sys; from setuptools import build_meta as b; print(b.build_editable(sys.argv[1]))"
+    logs = {}
+    for label, warnings_filter in [("plain", None), ("makefile", _makefile_editable_filter())]:
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONWARNINGS"}
+        if warnings_filter is not None:
+            env["PYTHONWARNINGS"] = warnings_filter
+        out = tmp_path / label
+        out.mkdir()
+        proc = subprocess.run(
+            [sys.executable, "-c", code, str(out)], cwd=ROOT, env=env, capture_output=True, text=True
+        )
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        assert list(out.glob("meshlines-*.editable-*.whl")), proc.stdout
+        logs[label] = proc.stderr
+    assert "Editable installation." in logs["plain"]  # the notice the filter exists for
+    for marker in ("Warning", "!!", "Editable installation."):
+        assert marker not in logs["makefile"], [ln for ln in logs["makefile"].splitlines() if marker in ln][
+            :3
+        ]
