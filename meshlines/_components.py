@@ -25,7 +25,7 @@ _MAX_ROUNDS = 64
 
 
 def _numpy_components(n, a, b):
-    parent = np.arange(n, dtype=np.int64)
+    parent = np.arange(n, dtype=a.dtype)
     for _ in range(_MAX_ROUNDS):
         ra, rb = parent[a], parent[b]
         differ = ra != rb
@@ -68,15 +68,18 @@ def connected_components(n: int, a: ArrayLike, b: ArrayLike, *, method: str = "a
     """
     if method not in ("auto", "numpy", "scipy"):
         raise ValueError(f"method: expected 'auto', 'numpy' or 'scipy', got {method!r}")
-    a = np.asarray(a, dtype=np.int64).ravel()
-    b = np.asarray(b, dtype=np.int64).ravel()
+    a, b = np.asarray(a), np.asarray(b)
+    # int32 end points stay int32 (half the memory of the union-find on large meshes)
+    idt = np.int32 if a.dtype == b.dtype == np.int32 and n < 2**31 - 1 else np.int64
+    a = a.astype(idt, copy=False).ravel()
+    b = b.astype(idt, copy=False).ravel()
     if method == "auto":
         small = a.size <= SCIPY_ABOVE_EDGES and "scipy.sparse.csgraph" not in sys.modules
         method = "numpy" if small else "scipy"
     if method == "numpy":
         labels = _numpy_components(int(n), a, b)
         if labels is not None:
-            return labels
+            return labels.astype(np.int64, copy=False)
     import scipy.sparse as sp
     from scipy.sparse import csgraph
 

@@ -110,34 +110,60 @@ def _check_scale(V, F, referenced, name):
         )
 
 
-def _stable_argsort(key, limit):
-    """``(order, key[order])`` with ``order`` the stable argsort of non-negative int64 ``key < limit``.
+#: faces per chunk of the chunked passes over the faces (bounded temporaries, the same numbers)
+_CHUNK = 1 << 20
 
-    When the keys leave room for the index in their low bits, one plain sort of ``key << bits | index``
-    gives both (much faster than a stable argsort); otherwise ``np.argsort(kind="stable")``.
-    """
-    bits = max(int(key.size - 1).bit_length(), 1)
-    if limit <= 2 ** (63 - bits):
-        packed = key << bits
-        packed |= np.arange(key.size)
-        packed.sort()
-        sk = packed >> bits
-        packed &= (1 << bits) - 1  # in place: the order
-        return packed, sk
-    order = np.argsort(key, kind="stable")
-    return order, key[order]
+
+def index_dtype(count):
+    """The integer dtype of the mesh's topology tables for ``count`` indexed elements: int32, or int64 when
+    a value could exceed 2**31 - 1 (meshes of more than about 700 million faces)."""
+    return np.dtype(np.int32) if count < 2**31 - 1 else np.dtype(np.int64)
+
+
+def _halfedge_keys(F, n, start, stop):
+    """int64 keys ``min·n + max`` of the half-edges ``3 f + k`` of faces ``start:stop`` (edge of corner
+    ``k`` to corner ``k + 1``), flat."""
+    f = F[start:stop]
+    a = f.ravel()
+    b = f[:, [1, 2, 0]].ravel()
+    key = np.minimum(a, b)
+    key *= n
+    np.maximum(a, b, out=b)
+    key += b
+    return key
 
 
 def _has_duplicate_faces(F, n):
-    """Whether two faces have the same three vertices (in any order); ``n`` bounds the vertex ids."""
-    if n <= 2_097_151:  # n**3 < 2**63: one int64 key per face, built in chunks of faces
-        fk = np.empty(F.shape[0], dtype=np.int64)
-        for a in range(0, F.shape[0], 1 << 20):
-            sf = np.sort(F[a : a + (1 << 20)], axis=1)
-            fk[a : a + sf.shape[0]] = (sf[:, 0] * n + sf[:, 1]) * n + sf[:, 2]
-        fk.sort()
-        return bool(np.any(fk[1:] == fk[:-1]))
-    sf = np.sort(F, axis=1)
+    """Whether two faces have the same three vertices (in any order); ``n`` bounds the vertex ids.
+
+    One 64-bit key per face from its sorted vertex ids, sorted in place: exact when ``n**3 < 2**63``; for
+    more vertices the key is the same polynomial modulo 2**64 (a hash), and faces whose keys collide are
+    compared exactly (only those).
+    """
+    m = F.shape[0]
+    exact = n <= 2_097_151  # n**3 < 2**63
+    N = np.uint64(max(n, 1))
+
+    def keys(a):
+        sf = np.sort(F[a : a + _CHUNK], axis=1)
+        if exact:
+            return (sf[:, 0] * n + sf[:, 1]) * n + sf[:, 2]
+        sf = sf.astype(np.uint64)
+        return (sf[:, 0] * N + sf[:, 1]) * N + sf[:, 2]  # wraps modulo 2**64
+
+    fk = np.empty(m, dtype=np.int64 if exact else np.uint64)
+    for a in range(0, m, _CHUNK):
+        fk[a : a + _CHUNK] = keys(a)
+    fk.sort()
+    same = fk[1:] == fk[:-1]
+    if not same.any():
+        return False
+    if exact:
+        return True
+    dup = np.unique(fk[1:][same])
+    del fk, same
+    cand = np.concatenate([a + np.flatnonzero(np.isin(keys(a), dup)) for a in range(0, m, _CHUNK)])
+    sf = np.sort(F[cand], axis=1)
     s3 = sf[np.lexsort((sf[:, 2], sf[:, 1], sf[:, 0]))]
     return bool(np.any((s3[1:] == s3[:-1]).all(axis=1)))
 
@@ -229,7 +255,6 @@ class Mesh:
             self._check_degenerate()
         if not allow_nonmanifold:
             self._check_manifold()
-            self.__dict__.pop("_halfedge_twin", None)  # only the checks need it (recomputed on demand)
         self.manifold_checked = not allow_nonmanifold
 
     # ----------------------------------------------------------------------------------------------------
@@ -338,13 +363,9 @@ class Mesh:
         if _has_duplicate_faces(F, self.n_vertices):
             return True
         # a directed edge used twice (non-manifold edge or flipped neighbour): per undirected edge, at most one
-        # half-edge in each direction
-        inv = self.face_edges.ravel()
-        forward = F.ravel() < F[:, [1, 2, 0]].ravel()
-        ne = self.n_edges
-        if np.bincount(inv[forward], minlength=ne).max(initial=0) > 1:
-            return True
-        if np.bincount(inv[~forward], minlength=ne).max(initial=0) > 1:
+        # half-edge in each direction, i.e. the 3m half-edges fill 3m distinct slots of edge_faces (a slot
+        # written twice keeps one face)
+        if int(np.count_nonzero(self.edge_faces >= 0)) != 3 * F.shape[0]:
             return True
         return bool(self._nonmanifold_vertices().size)
 
@@ -408,30 +429,29 @@ class Mesh:
         F = self._F
         n = self.n_vertices
         nc = 3 * F.shape[0]
-        twin = self._halfedge_twin
-        has = twin >= 0
-        # successor of corner (f, k): the corner after the twin half-edge (g, j), i.e. (g, j + 1)
-        # (built in place: a few corner arrays at a time on large meshes)
-        succ = np.remainder(twin, 3)
-        last = succ == 2
-        np.add(twin, 1, out=succ)
+        # successor of corner (f, k): the corner after the twin half-edge (g, j), i.e. (g, j + 1), built in
+        # place from the twins (-1 where there is no twin)
+        succ = self._halfedge_twins()
+        has = succ >= 0
+        last = np.remainder(succ, 3) == 2
+        succ += 1
         succ[last] -= 3
         del last
         succ[~has] = -1
-        c = np.arange(nc)
         # corner (f, k) starts an open fan iff the half-edge (f, k - 1) entering it has no twin
-        prev = c - 1
-        prev[0::3] += 3
-        start = ~has[prev]
-        del prev, has
+        start = ~has.reshape(-1, 3)[:, [2, 0, 1]].ravel()
+        del has
         cv = F.ravel()
         valence = np.bincount(cv, minlength=n)
         n_open = np.bincount(cv[start], minlength=n)
-        first = np.full(n, -1, dtype=np.int64)
-        first[cv[::-1]] = c[::-1]  # some corner of each vertex ...
-        first[cv[start]] = c[start]  # ... or the first corner of an open fan
+        first = np.full(n, -1, dtype=succ.dtype)
+        first[cv[::-1]] = np.arange(nc - 1, -1, -1, dtype=succ.dtype)  # some corner of each vertex ...
+        s0 = np.flatnonzero(start)
+        del start
+        first[cv[s0]] = s0  # ... or the first corner of an open fan
         vid = np.flatnonzero(valence > 0)
         x0 = first[vid]
+        del first
         x = x0
         seen = np.zeros(n, dtype=np.int64)
         steps = 1
@@ -446,14 +466,33 @@ class Mesh:
             steps += 1
         return np.flatnonzero((n_open > 1) | (seen != valence))
 
-    @cached_property
-    def _halfedge_twin(self):
+    def _halfedge_twins(self):
         """(3m,) the opposite half-edge ``3 g + j`` of half-edge ``3 f + k`` (``F[f, k] -> F[f, k+1]``), -1 on
-        the boundary; meaningful where every edge has at most two half-edges."""
-        if "_edge_data" not in self.__dict__:
-            _ = self._edge_data  # the twins come out of the same sort as the edges
-            return self.__dict__["_halfedge_twin"]
-        return _readonly(self._edge_sort()[2])  # dropped after the checks (24 bytes a face): sort again
+        the boundary, from the edge tables (in chunks of faces; a new writable array of the topology's index
+        dtype). Meaningful where every edge has at most one half-edge in each direction: the twin is the
+        half-edge of the face in the other slot of :attr:`edge_faces`."""
+        F, fe, ef = self._F, self.face_edges, self.edge_faces
+        m = F.shape[0]
+        twin = np.empty(3 * m, dtype=fe.dtype)
+        for a in range(0, m, _CHUNK):
+            f = F[a : a + _CHUNK]
+            e = fe[a : a + _CHUNK].ravel()
+            other = (f.ravel() < f[:, [1, 2, 0]].ravel()).astype(np.intp)  # slot 0 runs a -> b, a < b
+            g = ef[e, other]
+            del other
+            ok = g >= 0
+            gs = np.where(ok, g, 0)
+            j = np.argmax(fe[gs] == e[:, None], axis=1)
+            out = twin[3 * a : 3 * a + e.size]
+            np.multiply(gs, 3, out=out, casting="unsafe")
+            out += j.astype(out.dtype, copy=False)
+            out[~ok] = -1
+        return twin
+
+    @property
+    def _halfedge_twin(self):
+        """:meth:`_halfedge_twins`, read-only (computed on each access: not cached)."""
+        return _readonly(self._halfedge_twins())
 
     def _nonmanifold_vertices_reference(self):
         F = self._F
@@ -480,66 +519,78 @@ class Mesh:
 
     # ----------------------------------------------------------------------------------------------------
     # topology
-    def _edge_sort(self):
-        """Edges from one stable argsort of the half-edge keys ``min·n + max``.
+    @cached_property
+    def _edge_data(self):
+        """``(edges, face_edges, edge_faces)`` from one in-place sort of the half-edge keys ``min·n + max``.
 
-        Returns ``(edges, inv, twin, ukey)``: the sorted unique edges, the edge of each half-edge ``3 f + k``,
-        the opposite half-edge (the other member of a key group of two, -1 otherwise) and the edge keys.
+        The keys are sorted in place (no argsort), the unique keys give the edges, and the edge of each
+        half-edge is found again by binary search of its key, in chunks of faces; the tables are of
+        :func:`index_dtype` (int32 below about 700 million faces). Peak memory: the keys (8 bytes a
+        half-edge) and the unique keys beside the tables.
         """
         F = self._F
         n = self.n_vertices
-        a = F.ravel()
-        b = F[:, [1, 2, 0]].ravel()
-        # the key min·n + max built in place (peak memory: a few half-edge arrays, not a dozen)
-        key = np.minimum(a, b)
-        key *= n
-        np.maximum(a, b, out=b)
-        key += b
-        del b
-        order, sk = _stable_argsort(key, n * n)
-        del key
-        same = sk[1:] == sk[:-1]
-        new = np.empty(sk.size, dtype=bool)
-        new[0] = True
-        np.logical_not(same, out=new[1:])
-        inv = np.empty(sk.size, dtype=np.int64)
-        inv[order] = np.cumsum(new) - 1
-        ukey = sk[new]
-        del sk
-        edges = np.stack([ukey // n, ukey % n], axis=1)
-        twin = np.full(inv.size, -1, dtype=np.int64)
-        p = np.flatnonzero(same)
-        del same
-        twin[order[p]] = order[p + 1]
-        twin[order[p + 1]] = order[p]
-        return edges, inv, twin, ukey
+        m = F.shape[0]
+        idt = index_dtype(3 * m)
+        key = np.empty(3 * m, dtype=np.int64)
+        for a in range(0, m, _CHUNK):
+            key[3 * a : 3 * a + 3 * F[a : a + _CHUNK].shape[0]] = _halfedge_keys(F, n, a, a + _CHUNK)
+        key.sort()
+        new = np.empty(key.size, dtype=bool)
+        new[:1] = True
+        np.not_equal(key[1:], key[:-1], out=new[1:])
+        ukey = key[new]
+        del key, new
+        edges = np.empty((ukey.size, 2), dtype=idt)
+        face_edges = np.empty((m, 3), dtype=idt)
+        edge_faces = np.full((ukey.size, 2), -1, dtype=idt)
+        flat = edge_faces.reshape(-1)
+        for a in range(0, ukey.size, _CHUNK):
+            k = ukey[a : a + _CHUNK]
+            edges[a : a + k.size, 0] = k // n
+            edges[a : a + k.size, 1] = k % n
+        for a in range(0, m, _CHUNK):
+            f = F[a : a + _CHUNK]
+            inv = np.searchsorted(ukey, _halfedge_keys(F, n, a, a + _CHUNK))
+            face_edges[a : a + f.shape[0]] = inv.reshape(-1, 3)
+            # half-edge oriented a->b with a<b goes to slot 0 ("left" face), the reverse to slot 1
+            inv *= 2
+            inv += f.ravel() > f[:, [1, 2, 0]].ravel()
+            flat[inv] = np.repeat(np.arange(a, a + f.shape[0], dtype=idt), 3)
+        return _readonly(edges), _readonly(face_edges), _readonly(edge_faces)
 
-    @cached_property
-    def _edge_data(self):
-        F = self._F
-        edges, inv, twin, ukey = self._edge_sort()
-        self.__dict__["_halfedge_twin"] = _readonly(twin)  # shares the sort with the edges
-        face_edges = inv.reshape(-1, 3)
-        edge_faces = np.full((ukey.size, 2), -1, dtype=np.int64)
-        # half-edge oriented a->b with a<b goes to slot 0 ("left" face), the reverse to slot 1
-        backward = F.ravel() > F[:, [1, 2, 0]].ravel()
-        edge_faces.reshape(-1)[2 * inv + backward] = np.repeat(np.arange(F.shape[0]), 3)
-        return _readonly(edges), _readonly(face_edges), _readonly(edge_faces), ukey
+    def _edge_keys(self):
+        """The sorted int64 keys ``a·n + b`` of :attr:`edges` (cached in ``_cache`` on first use: only the
+        edge look-ups need them)."""
+        ukey = self._cache.get("mesh.edge_keys")
+        if ukey is None:
+            E = self.edges
+            ukey = E[:, 0].astype(np.int64)
+            ukey *= self.n_vertices
+            ukey += E[:, 1]
+            ukey = self._cache.setdefault("mesh.edge_keys", _readonly(ukey))
+        return ukey
 
     @property
     def edges(self) -> np.ndarray:
-        """(ne, 2) unique undirected edges ``(a, b)`` with ``a < b``, sorted."""
+        """(ne, 2) unique undirected edges ``(a, b)`` with ``a < b``, sorted.
+
+        The topology tables (:attr:`edges`, :attr:`face_edges`, :attr:`edge_faces`) are int32 (int64 only for
+        meshes of more than about 700 million faces, :func:`index_dtype`), half the memory of int64; cast
+        them (``astype(np.int64)``) before arithmetic that could exceed 2**31, such as ``a * n + b``.
+        """
         return self._edge_data[0]
 
     @property
     def face_edges(self) -> np.ndarray:
-        """(m, 3) edge id of the edge ``(F[f, k], F[f, (k + 1) % 3])``."""
+        """(m, 3) edge id of the edge ``(F[f, k], F[f, (k + 1) % 3])`` (int32, see :attr:`edges`)."""
         return self._edge_data[1]
 
     @property
     def edge_faces(self) -> np.ndarray:
         """(ne, 2) faces of each edge: slot 0 holds the face that runs the edge as ``a -> b`` (``a < b``),
-        slot 1 the face that runs it as ``b -> a``; ``-1`` where there is none (boundary)."""
+        slot 1 the face that runs it as ``b -> a``; ``-1`` where there is none (boundary). int32, see
+        :attr:`edges`."""
         return self._edge_data[2]
 
     def edge_id(self, a: int, b: int) -> int:
@@ -548,7 +599,7 @@ class Mesh:
         if a < 0 or b >= self.n_vertices or a == b:
             return -1
         key = a * self.n_vertices + b
-        ukey = self._edge_data[3]
+        ukey = self._edge_keys()
         i = int(np.searchsorted(ukey, key))
         return i if i < ukey.size and ukey[i] == key else -1
 
@@ -558,7 +609,7 @@ class Mesh:
         b = np.asarray(b, dtype=np.int64)
         lo, hi = np.minimum(a, b), np.maximum(a, b)
         key = lo * self.n_vertices + hi
-        ukey = self._edge_data[3]
+        ukey = self._edge_keys()
         i = np.clip(np.searchsorted(ukey, key), 0, ukey.size - 1)
         return np.where(ukey[i] == key, i, -1)
 
@@ -639,7 +690,8 @@ class Mesh:
     def components(self) -> np.ndarray:
         """(n,) int label of the connected component of each vertex (unreferenced vertices get -1)."""
         E = self.edges
-        labels = connected_components(self.n_vertices, E[:, 0], E[:, 1])
+        # the NumPy union-find on the int32 edges (SciPy's csgraph would build two float64 CSR copies)
+        labels = connected_components(self.n_vertices, E[:, 0], E[:, 1], method="numpy")
         n_comp = self.n_vertices  # the labels are vertex ids (NumPy) or 0..c-1 (SciPy)
         labels[~self.is_referenced] = -1
         # renumber the referenced components 0..c-1 in order of first appearance
@@ -677,18 +729,25 @@ class Mesh:
 
     # ----------------------------------------------------------------------------------------------------
     # geometry
-    @cached_property
-    def edge_lengths(self) -> np.ndarray:
+    def _edge_lengths(self):
         E, V = self.edges, self._V
         out = np.empty(E.shape[0])
-        for a in range(0, E.shape[0], 1 << 20):  # in chunks: the same numbers, bounded temporaries
-            e = E[a : a + (1 << 20)]
+        for a in range(0, E.shape[0], _CHUNK):  # in chunks: the same numbers, bounded temporaries
+            e = E[a : a + _CHUNK]
             out[a : a + e.shape[0]] = np.linalg.norm(V[e[:, 1]] - V[e[:, 0]], axis=1)
-        return _readonly(out)
+        return out
+
+    @cached_property
+    def edge_lengths(self) -> np.ndarray:
+        """(ne,) length of each edge of :attr:`edges`."""
+        return _readonly(self._edge_lengths())
 
     @cached_property
     def mean_edge_length(self) -> float:
-        return float(self.edge_lengths.mean())
+        # from the cached lengths if there are any, else from lengths that are not kept (the checks and
+        # `info` need the mean long before anything needs the lengths)
+        el = self.__dict__.get("edge_lengths")
+        return float((self._edge_lengths() if el is None else el).mean())
 
     @cached_property
     def _face_geometry(self):
@@ -843,17 +902,18 @@ class Mesh:
     # ----------------------------------------------------------------------------------------------------
     def summary(self) -> dict[str, Any]:
         """A dict of counts and statistics (used by ``meshlines info``)."""
-        el = self.edge_lengths
+        topology = (self.n_components, len(self.boundary_loops), self.genus, self.euler_characteristic)
+        el = self.edge_lengths  # after the topology: the components' temporaries are gone
         return {
             "name": self.name,
             "vertices": self.n_vertices,
             "unreferenced_vertices": int((~self.is_referenced).sum()),
             "faces": self.n_faces,
             "edges": self.n_edges,
-            "components": self.n_components,
-            "boundary_loops": len(self.boundary_loops),
-            "genus": self.genus,
-            "euler_characteristic": self.euler_characteristic,
+            "components": topology[0],
+            "boundary_loops": topology[1],
+            "genus": topology[2],
+            "euler_characteristic": topology[3],
             "edge_length_min": float(el.min()),
             "edge_length_mean": float(el.mean()),
             "edge_length_max": float(el.max()),

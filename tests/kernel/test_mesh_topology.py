@@ -1,4 +1,4 @@
-"""The fast Mesh topology (one packed sort for the edges, linear-time manifold checks) against the reference
+"""The fast Mesh topology (one in-place sort of the edge keys, linear-time manifold checks) against the reference
 implementations it replaced: ``np.unique`` on the edge keys for the edge tables, and
 :meth:`Mesh._check_manifold_reference` / :meth:`Mesh._nonmanifold_vertices_reference` (sorting face rows,
 connected components of corners) for the checks."""
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from meshlines import Mesh, MeshError
-from meshlines.mesh import _has_duplicate_faces, _stable_argsort
+from meshlines.mesh import _has_duplicate_faces
 
 
 def _reference_edge_data(F, n):
@@ -72,8 +72,9 @@ def test_edge_tables_match_the_unique_based_reference(icosphere, torus):
     for name, (V, F) in _valid_meshes(icosphere, torus).items():
         m = Mesh(V, F)
         ref = _reference_edge_data(m.F, m.n_vertices)
-        for got, want in zip(m._edge_data, ref):
-            assert got.dtype == want.dtype and np.array_equal(got, want), name
+        for got, want in zip((*m._edge_data, m._edge_keys()), ref, strict=True):
+            assert np.array_equal(got, want), name
+        assert all(a.dtype == np.int32 for a in m._edge_data), name  # index tables in int32
         twin = m._halfedge_twin
         has = twin >= 0
         assert np.array_equal(twin[twin[has]], np.flatnonzero(has))  # an involution
@@ -170,20 +171,20 @@ def test_fast_checks_detect_what_the_reference_reports(problem, icosphere):
     assert str(fast.value) == str(ref.value) and fast.value.elements == ref.value.elements
 
 
-def test_stable_argsort_both_branches_agree():
-    rng = np.random.default_rng(0)
-    key = rng.integers(0, 1000, 5000)  # many ties: stability matters
-    want = np.argsort(key, kind="stable")
-    for limit in (1000, 2**62):  # packed sort / argsort
-        order, sk = _stable_argsort(key, limit)
-        assert np.array_equal(order, want) and np.array_equal(sk, key[want])
-
-
-@pytest.mark.parametrize("n", [10, 3_000_000])  # one int64 key per face / lexsort of the rows
+@pytest.mark.parametrize("n", [10, 3_000_000])  # one exact int64 key per face / a 64-bit hash per face
 def test_duplicate_faces_both_branches(n):
     F = np.array([[0, 1, 2], [2, 3, 0], [1, 2, 3]])
     assert not _has_duplicate_faces(F, n)
     assert _has_duplicate_faces(np.vstack([F, [3, 0, 2]]), n)  # face 1 again, rotated and reversed
+
+
+def test_duplicate_faces_hash_collisions_are_checked_exactly():
+    # with n = 2**32 the key (a·n + b)·n + c is b·2**32 + c modulo 2**64 (a drops out): faces 0 and 1
+    # collide but are different faces
+    n = 2**32
+    F = np.array([[0, 3, 7], [1, 3, 7], [2, 4, 8]], dtype=np.int64)
+    assert not _has_duplicate_faces(F, n)  # faces 0 and 1 collide but differ in their first vertex
+    assert _has_duplicate_faces(np.vstack([F, [7, 1, 3]]), n)  # face 1 again, rotated
 
 
 def test_corner_angles_match_the_cross_product_formula(icosphere, torus):
