@@ -8,6 +8,8 @@ spokes of v inside the strip) by the spokes of the other side, which puts the ot
 (the extrinsic counterpart of the wedge flip of Sharp & Crane's edge-flip geodesics); until no bend can be
 released, or until three rounds in a row no longer shorten the path (the strip with the shortest path seen
 is returned). The result is locally shortest within the mesh, except at bends next to the two anchors.
+``boundary`` (per-vertex flags) is kept in the signature for the callers; a bend at a boundary vertex is
+released when the other side of the path at that vertex is surface.
 
 Each round costs one pass over the portals; a curve far from the geodesic needs as many rounds as there are
 vertex layers between the two, which in Python dominated the straightening (about 300 passes of 10 ms for a
@@ -429,8 +431,11 @@ def geodesic_run(V, F, EF, CA, theta, boundary, ukey, anchors, P0, owner0, T, or
         limit = m  # portals at or after this index were rewritten in this round
         for t in range(nb_ - 1, -1, -1):
             p, v = bend_i[t], bend_v[t]
-            if v < 0 or boundary[v]:
+            if v < 0:
                 continue
+            # a boundary vertex is released like any other: the walk round its other side below fails
+            # where that side reaches the boundary (no surface there), and succeeds where the boundary lies
+            # on the strip's side of the path
             i0 = p
             while i0 - 1 >= 0 and (P[i0 - 1, 0] == v or P[i0 - 1, 1] == v):
                 i0 -= 1

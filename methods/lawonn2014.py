@@ -79,7 +79,12 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     single-strip passes, ``_Run._sleeve_engine = "python"``, move one layer per pass to the same limit, or
     on a torus to an equally short meridian). The
     runs are judged by the same safeguard as single moves (and fall back to the single strip when the
-    released path fails a check), so the invariants hold. The sweeps of this option run in the Python
+    released path fails a check), so the invariants hold; a run whose replacement the safeguard alone
+    refuses is tried again in halves, down to single points (a long run can raise Σ|κ| as a whole while a
+    part of it still shortens without: a 151-point path on the hip mesh stalled at a sharp turn, 3.6× the
+    geodesic's length, before). A curve running along a boundary is one run (its boundary vertex points offer
+    the spokes between their neighbours), and where the shortest path touches an anchor again inside the
+    run, the detour from the anchor back to itself is dropped. The sweeps of this option run in the Python
     reference (``CurveSmoother`` hands the run to it). At t > 0 only the points with κ⁰ = 0 take part. A
     contractible closed loop has no geodesic to go to: the shortening contracts it until the allowable
     region binds, and never below three points. The releases stop where the path would leave a point's
@@ -993,14 +998,15 @@ class _Run:
                 return None
             v = cp.sp.verts[0]
             if self.boundary_vertex(v):
-                # an open fan: only the side inside the fan is surface; the strip crosses it where the
-                # curve bends round v by less than π on that side (else v is a locally shortest anchor)
+                # an open fan: only the wedge between the neighbours is surface on both sides of v; the
+                # strip crosses it, also where the curve bends round v by π or more there (locally
+                # shortest at v for now: the strip's shortest path then wraps round v and keeps it, but a
+                # curve running along the boundary is one run, not a run per boundary vertex, so one
+                # pass straightens it instead of peeling one boundary vertex per pass)
                 ring = m.one_ring(v)
                 ap = angular_coordinate(m, ring, self.pts[k - 1].sp)
                 an = angular_coordinate(m, ring, self.pts[(k + 1) % len(self.pts)].sp)
                 lo, hi = min(ap, an), max(ap, an)
-                if hi - lo >= math.pi - _EPS_THETA:
-                    return None
                 eps = 1e-12 * ring.theta
                 spokes = sorted(
                     ((phw - lo) if ap < an else (hi - phw), w)
@@ -1039,17 +1045,13 @@ class _Run:
                 self._sleeve_turn += 1
                 r = (self._sleeve_turn * (len(self.pts) // 3 + 1)) % len(self.pts)
             self.pts = self.pts[r:] + self.pts[:r]
-        i = 1 if forced else 0
-        while i < len(self.pts):
+        def assemble(lo, hi, plist):
+            """Portals and owners of the members lo..hi (their portal lists in ``plist``)."""
             pts = self.pts
-            n = len(pts)
             edges, owner = [], []
-            j = i
-            while j < n:
-                pj = portals_of(j)
-                if pj is None:
-                    break
-                if pj and edges and j > i and pts[j - 1].sp.kind == VERTEX and pts[j].sp.kind == VERTEX:
+            for j in range(lo, hi + 1):
+                pj = plist[j]
+                if pj and edges and j > lo and pts[j - 1].sp.kind == VERTEX and pts[j].sp.kind == VERTEX:
                     # two consecutive vertex points strip through different sides: the path crosses the
                     # edge between them
                     u, v = pts[j - 1].sp.verts[0], pts[j].sp.verts[0]
@@ -1058,19 +1060,51 @@ class _Run:
                         owner.append(j - 1)
                 edges += pj
                 owner += [j] * len(pj)
+            return edges, owner
+
+        def attempt(ia, ib, plist):
+            """Replace the run between anchors ia and ib; where no candidate passes the checks, try its two
+            halves (right first, so the left half's indices stay valid), down to single members: a whole run
+            can fail the safeguard on Σ|κ| while a part of it still has a shortening that passes. Only runs
+            refused by the safeguard alone are split (a region or adjacency refusal stands for the parts)."""
+            edges, owner = assemble(ia + 1, ib - 1, plist)
+            if not edges:
+                return False
+            pts = self.pts
+            n = len(pts)
+            A, B = pts[ia], pts[ib % n]
+            refusals = []
+            for crossing, own in self._run_candidates(A.sp, edges, owner, B.sp):
+                if self._try_run(ia, ib, A, B, crossing, own):
+                    return True
+                refusals.append(self._last_run_fail)
+            if ib - ia - 1 < 3 or not refusals or any(r != "safeguard" for r in refusals):
+                return False
+            mid = (ia + ib) // 2
+            right = attempt(mid, ib, plist)
+            left = attempt(ia, mid, plist)
+            return right or left
+
+        i = 1 if forced else 0
+        while i < len(self.pts):
+            n = len(self.pts)
+            plist = {}
+            j = i
+            while j < n:
+                pj = portals_of(j)
+                if pj is None:
+                    break
+                plist[j] = pj
                 j += 1
             if j == i:
                 i += 1
                 continue
             ia, ib = i - 1, j  # ib == n only on a closed curve: the anchor is pts[0]
             i = j
-            if ia < 0 or (ib > n - 1 and not self.closed) or not edges:
+            if ia < 0 or (ib > n - 1 and not self.closed):
                 continue
-            A, B = pts[ia], pts[ib % n]
-            for crossing, own in self._run_candidates(A.sp, edges, owner, B.sp):
-                if self._try_run(ia, ib, A, B, crossing, own):
-                    i = ia + self._last_run_len + 1
-                    break
+            if attempt(ia, ib, plist):
+                i = ib + len(self.pts) - n  # the anchor B where it is now
         if self.closed:
             # back to the original start where that point still exists
             k = next((k for k, cp in enumerate(self.pts) if cp is first_cp), None)
@@ -1105,10 +1139,24 @@ class _Run:
                     res[-1][1].append(k)
             else:
                 res.append((sp, [k]))
-        dropped_a = [k for k in res[0][1]] if res and res[0][0] == A.sp else []
-        dropped_b = [k for k in res[-1][1]] if res and res[-1][0] == B.sp else []
-        res = [r for r in res if r[0] != A.sp and r[0] != B.sp]
+        if A.sp != B.sp:
+            # the shortest path can touch an anchor inside the run too (the strip comes back round the
+            # anchor's vertex): the part before the last visit of A and after the first visit of B is a
+            # detour from the anchor back to itself, and its points merge into the anchor
+            ka = max((k for k, r in enumerate(res) if r[0] == A.sp), default=-1)
+            kb = next((k for k, r in enumerate(res) if r[0] == B.sp), len(res))
+            if ka >= kb:
+                self._last_run_fail = "adjacency"
+                return False
+            dropped_a = [k for r in res[: ka + 1] for k in r[1]]
+            dropped_b = [k for r in res[kb:] for k in r[1]]
+            res = res[ka + 1 : kb]
+        else:
+            dropped_a = [k for k in res[0][1]] if res and res[0][0] == A.sp else []
+            dropped_b = [k for k in res[-1][1]] if res and res[-1][0] == B.sp else []
+            res = [r for r in res if r[0] != A.sp and r[0] != B.sp]
         seq = [A.sp] + [sp for sp, _ in res] + [B.sp]
+        self._last_run_fail = "adjacency"
         if any(u == w or not (point_faces(m, u) & point_faces(m, w)) for u, w in zip(seq, seq[1:])):
             return False
         new = []
@@ -1118,6 +1166,7 @@ class _Run:
             keep.sp = sp
             new.append(keep)
         if not all(self.in_region(c, c.sp) for c in new):
+            self._last_run_fail = "region"
             return False
         kept = {k for _, ks in res for k in ks}
         A2, B2 = A.copy(), B.copy()
@@ -1134,7 +1183,9 @@ class _Run:
             # a contractible loop shortened to nothing: keep it a loop (the region normally binds first)
             return False
         if self._makes_hairpin(trial, ia, ia + len(new) + 1):
+            self._last_run_fail = "hairpin"
             return False  # a contractible loop folding onto itself: keep it a loop, not a back-and-forth
+        self._last_run_fail = "safeguard"
         self.pts = trial
         after = self._range_abs(ia, ia + len(new) + 1)
         if self.accept(before, after):

@@ -174,6 +174,77 @@ def test_t0_without_region_is_a_certified_geodesic_of_the_edge_flip_length():
     assert (res.reason == "geodesic") == res.geodesic_gap.certified
 
 
+@pytest.mark.realmesh
+def test_t0_sleeve_does_not_stall_at_a_sharp_turn_on_the_hip(shared_meshes):
+    """The hip curve of seed 4 (151 points): the whole-run replacement raises Σ|κ| beyond the safeguard while
+    a part of the run still shortens. Before the runs were split on such a refusal the sleeve stalled at
+    length 362 with a 1.9 rad turn at an edge point (gap 1.9 rad); now it is certified. The Python
+    single-strip passes (no releases) stop 4e-5 longer, where the last shortening would wrap round a saddle
+    vertex with a larger Σ|κ| than the curve has (the safeguard's limit, gap 4e-3 rad)."""
+    pytest.importorskip("potpourri3d")
+    from meshlines.baselines.geodesic_straightening import EdgeFlipStraightener
+    from meshlines.methods import lawonn2014
+
+    mesh = Mesh.from_file(shared_meshes / "jigsaw_hip.stl")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", HairpinWarning)
+        curve = dijkstra_curve(mesh, [5889, 2065, 1708, 3236])
+    assert len(curve) == 151
+    lengths = []
+    for sleeve_engine in ("compiled", "python"):
+        old = lawonn2014._Run._sleeve_engine
+        lawonn2014._Run._sleeve_engine = sleeve_engine
+        try:
+            res = CurveSmoother(mesh).smooth(
+                curve, t=0.0, tau=0.0, iterations=200, rings=None, straighten="sleeve"
+            )
+        finally:
+            lawonn2014._Run._sleeve_engine = old
+        if sleeve_engine == "compiled":
+            assert res.geodesic_gap.certified, res.geodesic_gap.gap
+        else:
+            assert res.geodesic_gap.gap < 1e-2
+        assert res.curve.length < curve.length
+        lengths.append(res.curve.length)
+    assert lengths[0] <= lengths[1] * (1 + 1e-12)
+    assert lengths[1] == pytest.approx(lengths[0], rel=1e-3)
+    # a geodesic of the same end points, not necessarily the edge-flip solver's local minimum: within 2x
+    ef = EdgeFlipStraightener(mesh).straighten(curve)
+    assert 0.5 < lengths[0] / ef.curve.length < 2.0
+
+
+def test_t0_sleeve_straightens_a_curve_along_the_boundary_as_one_run():
+    """A Dijkstra path between corner picks of a height field runs along the boundary for long stretches.
+    Its boundary vertex points belong to the runs (they offer the spokes between their neighbours), so the
+    sleeve reaches the geodesic within a few iterations instead of peeling one boundary vertex per pass
+    (6 iterations and 29 passes before on this curve; the anchor touched again inside a run is dropped
+    as a detour)."""
+    mod = _script()
+    mesh = dict(mod.generated_meshes())["cubic-boundary"]
+    boundary_points = 0
+    for seed in (0, 2):
+        curve = dijkstra_curve(mesh, mod.fps_picks(mesh, 4, seed))
+        boundary_points += sum(
+            p.kind == "vertex" and bool(mesh.is_boundary_vertex[p.verts[0]]) for p in curve.points
+        )
+        res = CurveSmoother(mesh).smooth(
+            curve, t=0.0, tau=0.0, iterations=200, rings=None, straighten="sleeve"
+        )
+        assert res.geodesic_gap.certified, (seed, res.geodesic_gap.gap)
+        assert res.iterations <= 3, (seed, res.iterations)
+        _check_sleeve_invariants(mesh, curve, res)
+    assert boundary_points > 50  # the curves do run along the boundary
+
+
+def _check_sleeve_invariants(mesh, curve, res):
+    K = [h["K"] for h in res.history]
+    tol = res.params["growth_tol"]
+    assert all(b <= a * (1 + tol) + 1e-12 for a, b in zip(K, K[1:]))
+    assert find_hairpins(res.curve.points) == []
+    assert res.curve.points[0] == curve.points[0] and res.curve.points[-1] == curve.points[-1]
+    SurfaceCurve(mesh, res.curve.points)  # consecutive points share a face (validated)
+
+
 def test_quick_real_curves_sweep_passes():
     mod = _script()
     meshes = [m for m in mod.generated_meshes()]
