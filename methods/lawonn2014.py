@@ -77,14 +77,14 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     below π, the compiled :func:`meshlines._kernels_sleeve.geodesic_run` moves the strip to that side and
     repeats, so one pass crosses all the vertex layers between the curve and the geodesic (the Python
     single-strip passes, ``_Run._sleeve_engine = "python"``, move one layer per pass to the same limit, or
-    on a torus to an equally short meridian). The
-    runs are judged by the same safeguard as single moves (and fall back to the single strip when the
-    released path fails a check), so the invariants hold; a run whose replacement the safeguard alone
-    refuses is tried again in halves, down to single points (a long run can raise Σ|κ| as a whole while a
-    part of it still shortens without: a 151-point path on the hip mesh stalled at a sharp turn, 3.6× the
-    geodesic's length, before). A curve running along a boundary is one run (its boundary vertex points offer
-    the spokes between their neighbours), and where the shortest path touches an anchor again inside the
-    run, the detour from the anchor back to itself is dropped. The sweeps of this option run in the Python
+    on a torus to an equally short meridian). The runs are judged by the same safeguard as single moves
+    (and fall back to the single strip when the released path fails a check), so the invariants hold. On
+    open curves a run whose replacement the safeguard alone refuses is tried again in halves, down to
+    single points (a long run can raise Σ|κ| as a whole while a part of it still shortens without: a
+    151-point path on the hip mesh stalled at a sharp turn, 3.6× the geodesic's length, before), and a
+    stretch along a boundary is one run (its boundary vertex points offer the spokes between their
+    neighbours). Where the shortest path touches an anchor again inside the run, the detour from the
+    anchor back to itself is dropped. The sweeps of this option run in the Python
     reference (``CurveSmoother`` hands the run to it). At t > 0 only the points with κ⁰ = 0 take part. A
     contractible closed loop has no geodesic to go to: the shortening contracts it until the allowable
     region binds, and never below three points. The releases stop where the path would leave a point's
@@ -999,7 +999,7 @@ class _Run:
             v = cp.sp.verts[0]
             if self.boundary_vertex(v):
                 # an open fan: only the wedge between the neighbours is surface on both sides of v; the
-                # strip crosses it, also where the curve bends round v by π or more there (locally
+                # strip crosses it, on open curves also where the curve bends round v by π or more there (locally
                 # shortest at v for now: the strip's shortest path then wraps round v and keeps it, but a
                 # curve running along the boundary is one run, not a run per boundary vertex, so one
                 # pass straightens it instead of peeling one boundary vertex per pass)
@@ -1007,6 +1007,10 @@ class _Run:
                 ap = angular_coordinate(m, ring, self.pts[k - 1].sp)
                 an = angular_coordinate(m, ring, self.pts[(k + 1) % len(self.pts)].sp)
                 lo, hi = min(ap, an), max(ap, an)
+                if self.closed and hi - lo >= math.pi - _EPS_THETA:
+                    # loops keep such points as anchors: with them in the runs a loop round a vessel of
+                    # the aneurysm mesh stopped 0.4 % off its closed geodesic instead of reaching it
+                    return None
                 eps = 1e-12 * ring.theta
                 spokes = sorted(
                     ((phw - lo) if ap < an else (hi - phw), w)
@@ -1045,6 +1049,7 @@ class _Run:
                 self._sleeve_turn += 1
                 r = (self._sleeve_turn * (len(self.pts) // 3 + 1)) % len(self.pts)
             self.pts = self.pts[r:] + self.pts[:r]
+
         def assemble(lo, hi, plist):
             """Portals and owners of the members lo..hi (their portal lists in ``plist``)."""
             pts = self.pts
@@ -1066,7 +1071,9 @@ class _Run:
             """Replace the run between anchors ia and ib; where no candidate passes the checks, try its two
             halves (right first, so the left half's indices stay valid), down to single members: a whole run
             can fail the safeguard on Σ|κ| while a part of it still has a shortening that passes. Only runs
-            refused by the safeguard alone are split (a region or adjacency refusal stands for the parts)."""
+            of open curves refused by the safeguard alone are split (a region or adjacency refusal stands for
+            the parts; on loops, most of them contractible, splitting cost up to 10x the time of the
+            straightening on the real meshes and certified no more of them)."""
             edges, owner = assemble(ia + 1, ib - 1, plist)
             if not edges:
                 return False
@@ -1078,7 +1085,7 @@ class _Run:
                 if self._try_run(ia, ib, A, B, crossing, own):
                     return True
                 refusals.append(self._last_run_fail)
-            if ib - ia - 1 < 3 or not refusals or any(r != "safeguard" for r in refusals):
+            if self.closed or ib - ia - 1 < 3 or not refusals or any(r != "safeguard" for r in refusals):
                 return False
             mid = (ia + ib) // 2
             right = attempt(mid, ib, plist)
