@@ -8,7 +8,8 @@ the same numbers (bit for bit on the development machine; ``tests/lines/test_dif
 * inner products of 3-vectors are summed as numpy's ``einsum`` does, ``(p0 + p2) + p1`` (:func:`_dot3`),
   reductions ``.sum(axis=1)`` and norms as ``(p0 + p1) + p2``;
 * per-vertex sums are accumulated per face corner ``k`` in face order, as ``np.bincount(F[:, k], ...)``
-  does, and the three corner sums are added in the order ``k = 0, 1, 2`` (:func:`_sum_corners`);
+  does (in (n, 3, d) accumulators, the three corner sums of a vertex side by side), and the three corner
+  sums are added in the order ``k = 0, 1, 2`` (:func:`_sum_corners`);
 * no ``fastmath``: no reassociation and no fused multiply-adds.
 
 The exception is :func:`demarcating_direction`, which solves its cubics in closed form where the reference
@@ -31,6 +32,7 @@ __all__ = [
     "tangent_frames",
     "voronoi_areas",
     "curvature_tensor",
+    "principal_frame",
     "corrected_normals",
     "derivative_tensor",
     "face_edge_perp",
@@ -140,11 +142,14 @@ def _dot3(a0, a1, a2, b0, b1, b2):
 
 @njit(**_JIT)
 def _sum_corners(acc):
-    """``(acc[0] + acc[1]) + acc[2]`` for per-corner accumulators ``acc`` (3, n, d)."""
-    out = np.empty(acc.shape[1:])
-    for i in range(acc.shape[1]):
+    """``(acc[:, 0] + acc[:, 1]) + acc[:, 2]`` for per-corner accumulators ``acc`` (n, 3, d).
+
+    The three corner sums of a vertex are kept next to each other (``acc[i, k]``), so that a face touches one
+    small block of memory per vertex."""
+    out = np.empty((acc.shape[0], acc.shape[2]))
+    for i in range(acc.shape[0]):
         for j in range(acc.shape[2]):
-            out[i, j] = (acc[0, i, j] + acc[1, i, j]) + acc[2, i, j]
+            out[i, j] = (acc[i, 0, j] + acc[i, 1, j]) + acc[i, 2, j]
     return out
 
 
@@ -166,7 +171,7 @@ def _normalize_rows(X):
 def vertex_normals(V, F, Nf, area, n, area_weights):
     """Unit vertex normals from the face area vectors ``Nf · 2A``, weighted by ``1/(|e1|² |e2|²)`` per corner
     (Max 1999) or, with ``area_weights``, not at all (area weighting); zero rows where the sum vanishes."""
-    acc = np.zeros((3, n, 3))
+    acc = np.zeros((n, 3, 3))
     for f in range(F.shape[0]):
         a2 = 2.0 * area[f]
         cx, cy, cz = Nf[f, 0] * a2, Nf[f, 1] * a2, Nf[f, 2] * a2
@@ -181,9 +186,9 @@ def vertex_normals(V, F, Nf, area, n, area_weights):
                 den = _dot3(px, py, pz, px, py, pz) * _dot3(qx, qy, qz, qx, qy, qz)
                 w = 1.0 / den if den > _EPS else 0.0
                 wx, wy, wz = cx * w, cy * w, cz * w
-            acc[k, i, 0] += wx
-            acc[k, i, 1] += wy
-            acc[k, i, 2] += wz
+            acc[i, k, 0] += wx
+            acc[i, k, 1] += wy
+            acc[i, k, 2] += wz
     N = _sum_corners(acc)
     _normalize_rows(N)
     return N
@@ -220,7 +225,7 @@ def voronoi_areas(V, F, ang, area, n):
     """Mixed Voronoi corner areas (m, 3), vertex areas (n,) and corner weights (m, 3) (Meyer et al.)."""
     m = F.shape[0]
     CA = np.empty((m, 3))
-    acc = np.zeros((3, n, 1))
+    acc = np.zeros((n, 3, 1))
     half_pi = np.pi / 2
     l2 = np.empty(3)
     cot = np.empty(3)
@@ -240,7 +245,7 @@ def voronoi_areas(V, F, ang, area, n):
                 j, i = (k + 1) % 3, (k + 2) % 3
                 CA[f, k] = (l2[j] * cot[j] + l2[i] * cot[i]) / 8.0
         for k in range(3):
-            acc[k, F[f, k], 0] += CA[f, k]
+            acc[F[f, k], k, 0] += CA[f, k]
     A = _sum_corners(acc)[:, 0].copy()
     W = np.empty((m, 3))
     for f in range(m):
@@ -295,7 +300,7 @@ def _rotated_u(N, U, Nf, i, f, t, b):
 def curvature_tensor(V, F, Nf, N, U, W, n):
     """Per-vertex ``II = (A, B, C)`` in the vertex frames (Rusinkiewicz 2004): ``U`` the frames' first axes,
     ``W`` the (m, 3) corner weights."""
-    acc = np.zeros((3, n, 3))
+    acc = np.zeros((n, 3, 3))
     for f in range(F.shape[0]):
         t, b, x, y = _face_frame(V, F, Nf, f)
         sxx = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
@@ -323,10 +328,36 @@ def curvature_tensor(V, F, Nf, N, U, W, n):
             a1, b1 = _rotated_u(N, U, Nf, i, f, t, b)
             a2, b2 = -b1, a1
             w = W[f, k]
-            acc[k, i, 0] += w * (e * a1 * a1 + 2 * ff * a1 * b1 + g * b1 * b1)
-            acc[k, i, 1] += w * (e * a1 * a2 + ff * (a1 * b2 + a2 * b1) + g * b1 * b2)
-            acc[k, i, 2] += w * (e * a2 * a2 + 2 * ff * a2 * b2 + g * b2 * b2)
+            acc[i, k, 0] += w * (e * a1 * a1 + 2 * ff * a1 * b1 + g * b1 * b1)
+            acc[i, k, 1] += w * (e * a1 * a2 + ff * (a1 * b2 + a2 * b1) + g * b1 * b2)
+            acc[i, k, 2] += w * (e * a2 * a2 + 2 * ff * a2 * b2 + g * b2 * b2)
     return _sum_corners(acc)
+
+
+@njit(**_JIT)
+def principal_frame(II, U, W, N):
+    """Principal curvatures ``k1 ≥ k2`` and unit directions ``d1``, ``d2 = n × d1`` from the tensors ``II``
+    (n, 3) in the frames ``U, W`` (n, 3), as ``DiffGeo.principal`` computes them with numpy: ``H ± hypot((A −
+    C)/2, B)``, ``d1 = cos θ u + sin θ v`` with ``θ = atan2(2B, A − C)/2`` (the same libm calls, so the same
+    numbers)."""
+    n = II.shape[0]
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    d1 = np.empty((n, 3))
+    d2 = np.empty((n, 3))
+    for i in range(n):
+        A, B, C = II[i, 0], II[i, 1], II[i, 2]
+        H = 0.5 * (A + C)
+        r = math.hypot(0.5 * (A - C), B)
+        th = 0.5 * math.atan2(2.0 * B, A - C)
+        k1[i] = H + r
+        k2[i] = H - r
+        c, s = math.cos(th), math.sin(th)
+        x, y, z = c * U[i, 0] + s * W[i, 0], c * U[i, 1] + s * W[i, 1], c * U[i, 2] + s * W[i, 2]
+        d1[i, 0], d1[i, 1], d1[i, 2] = x, y, z
+        nx, ny, nz = N[i, 0], N[i, 1], N[i, 2]
+        d2[i, 0], d2[i, 1], d2[i, 2] = ny * z - nz * y, nz * x - nx * z, nx * y - ny * x
+    return k1, k2, d1, d2
 
 
 @njit(**_JIT)
@@ -334,7 +365,7 @@ def corrected_normals(V, F, Nf, ang, N1, U1, V1, II1):
     """One second-order correction of the normals ``N1`` (frames ``U1, V1``, tensor ``II1``), see
     :class:`meshlines.diffgeo.DiffGeo`; keeps ``N1`` where the correction is undefined."""
     n = N1.shape[0]
-    acc = np.zeros((3, n, 3))
+    acc = np.zeros((n, 3, 3))
     for f in range(F.shape[0]):
         for k in range(3):
             i = F[f, k]
@@ -363,9 +394,9 @@ def corrected_normals(V, F, Nf, ang, N1, U1, V1, II1):
             nrm = math.sqrt(ex * ex + ey * ey + ez * ez)
             if nrm > _EPS:
                 s = ang[f, k]
-                acc[k, i, 0] += ex / nrm * s
-                acc[k, i, 1] += ey / nrm * s
-                acc[k, i, 2] += ez / nrm * s
+                acc[i, k, 0] += ex / nrm * s
+                acc[i, k, 1] += ey / nrm * s
+                acc[i, k, 2] += ez / nrm * s
     out = _sum_corners(acc)
     _normalize_rows(out)
     for i in range(n):
@@ -389,7 +420,7 @@ def _trilinear(a, b, c, d, u0, u1, v0, v1, w0, w1):
 @njit(**_JIT)
 def derivative_tensor(V, F, Nf, N, U, II, W, n):
     """Per-vertex ``C = (a, b, c, d)`` in the vertex frames (Rusinkiewicz 2004), from ``II`` (n, 3)."""
-    acc = np.zeros((3, n, 4))
+    acc = np.zeros((n, 3, 4))
     al = np.empty(3)
     be = np.empty(3)
     ef = np.empty(3)
@@ -433,10 +464,10 @@ def derivative_tensor(V, F, Nf, N, U, II, W, n):
             u0, u1 = al[k], be[k]
             w0, w1 = -be[k], al[k]
             w = W[f, k]
-            acc[k, i, 0] += w * _trilinear(ca, cb, cc, cd, u0, u1, u0, u1, u0, u1)
-            acc[k, i, 1] += w * _trilinear(ca, cb, cc, cd, u0, u1, u0, u1, w0, w1)
-            acc[k, i, 2] += w * _trilinear(ca, cb, cc, cd, u0, u1, w0, w1, w0, w1)
-            acc[k, i, 3] += w * _trilinear(ca, cb, cc, cd, w0, w1, w0, w1, w0, w1)
+            acc[i, k, 0] += w * _trilinear(ca, cb, cc, cd, u0, u1, u0, u1, u0, u1)
+            acc[i, k, 1] += w * _trilinear(ca, cb, cc, cd, u0, u1, u0, u1, w0, w1)
+            acc[i, k, 2] += w * _trilinear(ca, cb, cc, cd, u0, u1, w0, w1, w0, w1)
+            acc[i, k, 3] += w * _trilinear(ca, cb, cc, cd, w0, w1, w0, w1, w0, w1)
     return _sum_corners(acc)
 
 

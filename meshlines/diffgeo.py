@@ -869,6 +869,11 @@ class DiffGeo:
     def principal(self):
         """:class:`Principal` ``(k1, k2, d1, d2)``: signed ``k1 ≥ k2`` and unit directions, ``d2 = n ×
         d1``."""
+        if self._kernels:
+            k1, k2, d1, d2 = _compiled().principal_frame(
+                _arg(self.curvature_tensor), _arg(self.frames[0]), _arg(self.frames[1]), _arg(self.normals)
+            )
+            return Principal(_ro(k1), _ro(k2), _ro(d1), _ro(d2))
         k1, k2, theta = self._eigen
         u, v = self.frames
         d1 = np.cos(theta)[:, None] * u + np.sin(theta)[:, None] * v

@@ -55,6 +55,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -593,22 +594,36 @@ int main(int argc, char** argv) {
     if (pos.size() != 2) return usage(argv[0]);
     try {
         const Mesh M = read_mesh(pos[0], pos[1]);
-        std::vector<double> times;
+        std::vector<double> times, cpu_times, cpu_face_times;  // wall clock; CPU time of the process
         std::vector<double> phase_times[kPhases];
         Result R;
         for (int rep = 0; rep < repeats; ++rep) {
             R = Result();  // every run allocates its buffers afresh
             double phase[kPhases] = {};
+            const std::clock_t c0 = std::clock();
             const auto t0 = Clock::now();
             compute(M, normals == "corrected", R, phase);
             times.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+            cpu_times.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
+            // the face pass alone, timed in CPU seconds (for the like-for-like "without face geometry" ratio)
+            {
+                Result Rf;
+                const std::clock_t c1 = std::clock();
+                face_geometry(M, Rf);
+                cpu_face_times.push_back(double(std::clock() - c1) / CLOCKS_PER_SEC);
+            }
             for (int p = 0; p < kPhases; ++p) phase_times[p].push_back(phase[p]);
         }
         if (!out_path.empty()) write_results(out_path, R);
         std::printf("{\"n_vertices\": %zu, \"n_faces\": %zu, \"normals\": \"%s\", \"repeats\": %d, \"times\": [", M.nv,
                     M.nf, normals.c_str(), repeats);
         for (std::size_t q = 0; q < times.size(); ++q) std::printf("%s%.9g", q ? ", " : "", times[q]);
-        std::printf("], \"median\": %.9g, \"phases\": {", median(times));
+        std::printf("], \"median\": %.9g, \"cpu_times\": [", median(times));
+        for (std::size_t q = 0; q < cpu_times.size(); ++q) std::printf("%s%.9g", q ? ", " : "", cpu_times[q]);
+        std::printf("], \"cpu_face_geometry\": [");
+        for (std::size_t q = 0; q < cpu_face_times.size(); ++q)
+            std::printf("%s%.9g", q ? ", " : "", cpu_face_times[q]);
+        std::printf("], \"phases\": {");
         for (int p = 0; p < kPhases; ++p) {
             std::printf("%s\"%s\": [", p ? ", " : "", kPhaseNames[p]);
             for (std::size_t q = 0; q < phase_times[p].size(); ++q)
