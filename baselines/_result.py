@@ -203,22 +203,22 @@ class BaselineResult:
     params: dict = field(default_factory=dict)
     seconds: float = 0.0
     info: dict = field(default_factory=dict)
-    _K0: float = field(default=None, repr=False)
-    _K: float = field(default=None, repr=False)
+    _K0: float | None = field(default=None, repr=False)
+    _K: float | None = field(default=None, repr=False)
 
     @property
-    def K0(self):
+    def K0(self) -> float:
         if self._K0 is None:
             self._K0 = total_geodesic_curvature(self.initial)
         return self._K0
 
     @property
-    def K(self):
+    def K(self) -> float:
         if self._K is None:
             self._K = total_geodesic_curvature(self.curve)
         return self._K
 
     @property
-    def ratio(self):
+    def ratio(self) -> float:
         """K / K0 (NaN when K0 = 0)."""
         return self.K / self.K0 if self.K0 > 0 else float("nan")

@@ -72,6 +72,8 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -83,6 +85,11 @@ from ._common import check_curve, check_mesh, check_weight, clean_input, distanc
 from ._deps import import_igl, import_nlopt
 from ._planar import PlanarLocator
 from ._trace import trace_points
+
+if TYPE_CHECKING:
+    from meshlines.surface_curve import SurfaceCurve
+
+    from ._result import BaselineResult
 
 __all__ = ["BSplineLSCMFitter", "fit_bspline_lscm", "BSplineLSCM"]
 
@@ -451,12 +458,12 @@ class BSplineLSCMFitter:
     (True, True)
     """
 
-    def __init__(self, mesh):
+    def __init__(self, mesh: Mesh) -> None:
         self.mesh = check_mesh(mesh, what="the B-spline/LSCM baseline")
-        self._patches = {}
+        self._patches: dict[Any, Any] = {}
 
     # ------------------------------------------------------------------------------------------------
-    def patch_for(self, curve, *, rings=2, uv_map="auto"):
+    def patch_for(self, curve: SurfaceCurve, *, rings: int = 2, uv_map: str = "auto") -> Any:
         """The cached disk patch (with ``uv``, ``uv_mesh`` and ``uv_locator``) for ``curve``.
 
         ``uv_map``: ``"lscm"`` (the paper's map, flips counted in ``n_flipped``), ``"slim"`` (a flip-free
@@ -510,22 +517,22 @@ class BSplineLSCMFitter:
     # ------------------------------------------------------------------------------------------------
     def fit(
         self,
-        curve,
+        curve: SurfaceCurve | Sequence[int],
         *,
-        n_control=None,
-        a=1e-5,
-        b=1e-7,
-        parameterization="chord",
-        rings=2,
-        closed=False,
-        match_distance=None,
-        match_knob="scale",
-        match_rtol=0.01,
-        match_maxeval=60,
-        match_measure="hausdorff",
-        uv_map="auto",
-        map_back="uv",
-    ):
+        n_control: int | None = None,
+        a: float = 1e-5,
+        b: float = 1e-7,
+        parameterization: str = "chord",
+        rings: int = 2,
+        closed: bool = False,
+        match_distance: float | None = None,
+        match_knob: str = "scale",
+        match_rtol: float = 0.01,
+        match_maxeval: int = 60,
+        match_measure: str = "hausdorff",
+        uv_map: str = "auto",
+        map_back: str = "uv",
+    ) -> BaselineResult:
         """Fit a regularised cubic B-spline to ``curve`` in the LSCM domain and map it back.
 
         Parameters
@@ -1077,7 +1084,7 @@ def _separates(mesh, curve):
     return k >= 2
 
 
-def fit_bspline_lscm(mesh, curve, **params):
+def fit_bspline_lscm(mesh: Mesh, curve: SurfaceCurve | Sequence[int], **params: Any) -> BaselineResult:
     """Smooth a surface curve by a regularised B-spline fit in an LSCM parameterisation, in one call.
 
     Builds a :class:`BSplineLSCMFitter` for ``mesh`` and calls :meth:`BSplineLSCMFitter.fit`; see there for

@@ -21,6 +21,8 @@ potpourri3d is part of the ``test`` extra (``pip install meshlines[test]``), not
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -30,6 +32,12 @@ from meshlines.surface_curve import VERTEX, CurveError, SurfacePoint, point_face
 from ._common import check_curve, check_mesh, clean_input, finish
 from ._deps import import_potpourri3d
 from ._trace import snap_edge_point, trace_points
+
+if TYPE_CHECKING:
+    from meshlines.mesh import Mesh
+    from meshlines.surface_curve import SurfaceCurve
+
+    from ._result import BaselineResult
 
 __all__ = ["EdgeFlipStraightener", "edgeflip_geodesic", "EdgeFlipGeodesic"]
 
@@ -71,12 +79,12 @@ class EdgeFlipStraightener:
     (True, 0.0)
     """
 
-    def __init__(self, mesh):
+    def __init__(self, mesh: Mesh) -> None:
         self.mesh = check_mesh(mesh, what="the edge-flip geodesic baseline")
         self._solver = None
 
     @property
-    def solver(self):
+    def solver(self) -> Any:
         if self._solver is None:
             pp3d = import_potpourri3d()
             # potpourri3d refuses unreferenced vertices: build it on the referenced ones and renumber
@@ -88,7 +96,9 @@ class EdgeFlipStraightener:
             )
         return self._solver
 
-    def straighten(self, curve, *, max_iterations=None, closed=False):
+    def straighten(
+        self, curve: SurfaceCurve | Sequence[int], *, max_iterations: int | None = None, closed: bool = False
+    ) -> BaselineResult:
         """Shorten the vertex path ``curve`` to a locally shortest geodesic with the same end points.
 
         Parameters
@@ -213,7 +223,7 @@ class EdgeFlipStraightener:
         return out, far, worst
 
 
-def edgeflip_geodesic(mesh, curve, **params):
+def edgeflip_geodesic(mesh: Mesh, curve: SurfaceCurve | Sequence[int], **params: Any) -> BaselineResult:
     """Straighten a vertex-path curve into a locally shortest geodesic (potpourri3d edge flips), in one call.
 
     Builds an :class:`EdgeFlipStraightener` and calls :meth:`EdgeFlipStraightener.straighten`.
@@ -259,7 +269,7 @@ class EdgeFlipGeodesic(_SolverEntry):
     defaults = dict(max_iterations=None)
     requirements = ("potpourri3d",)
 
-    def skip(self, mesh=None, curve=None, **problem):
+    def skip(self, mesh: Mesh | None = None, curve: Any = None, **problem: Any) -> tuple[bool, str]:
         if mesh is not None and not mesh.manifold_checked:
             return True, "edgeflip_geodesic needs a manifold mesh"
         if curve is not None and hasattr(curve, "points") and any(p.kind != VERTEX for p in curve.points):

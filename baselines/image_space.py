@@ -45,7 +45,7 @@ True
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from scipy.ndimage import distance_transform_edt
@@ -55,6 +55,9 @@ from meshlines.camera import Camera
 from meshlines.lines import LineSet
 from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["Buffers", "ImageLines", "render_buffers", "image_space_lines", "rasterize_lines", "ImageSpace"]
 
@@ -209,7 +212,7 @@ class ImageLines(NamedTuple):
     def __len__(self):
         return int(self.rows.size)
 
-    def to_lineset(self, mesh, *, label="image_edge"):
+    def to_lineset(self, mesh: Mesh, *, label: str = "image_edge") -> LineSet:
         """The lines as segments on ``mesh``: a :class:`~meshlines.lines.LineSet`.
 
         The surface pixels standing for the edge pixels (:attr:`surface_pixels`) are thinned to one-pixel
@@ -426,7 +429,13 @@ def _render_ids(pv, V, F, camera, near, far):
     return fid, -z  # pyvista's depth is negative (right-handed eye coordinates), in world units
 
 
-def render_buffers(mesh, camera, *, light=None, feature_angle=30.0):
+def render_buffers(
+    mesh: Mesh | tuple[ArrayLike, ArrayLike],
+    camera: Camera,
+    *,
+    light: ArrayLike | None = None,
+    feature_angle: float | None = 30.0,
+) -> Buffers:
     """Render the depth, normal and shading buffers of ``mesh`` seen by ``camera`` (off-screen, pyvista).
 
     Parameters
@@ -684,19 +693,19 @@ def _near_side(buffers, rows, cols):
 
 
 def image_space_lines(
-    mesh,
-    camera,
+    mesh: Mesh | tuple[ArrayLike, ArrayLike],
+    camera: Camera,
     *,
-    buffers=None,
-    detector="canny",
-    source="all",
-    sigma=1.0,
-    thresholds=None,
-    ridge_filter="sato",
-    black_ridges=True,
-    light=None,
-    feature_angle=30.0,
-):
+    buffers: Buffers | None = None,
+    detector: str = "canny",
+    source: str = "all",
+    sigma: float = 1.0,
+    thresholds: tuple[float, float] | dict[str, tuple[float, float]] | None = None,
+    ridge_filter: str = "sato",
+    black_ridges: bool = True,
+    light: ArrayLike | None = None,
+    feature_angle: float | None = 30.0,
+) -> ImageLines:
     """Feature lines detected in the rendered buffers of ``mesh``, with their points on the surface.
 
     Parameters
@@ -820,7 +829,8 @@ def image_space_lines(
     if buffers.mask.any():
         ski = _skimage()
         for s in sources:
-            e, st = _detect(ski, buffers, detector, s, sigma, *thr[s], ridge_filter, bool(black_ridges))
+            lo, hi = thr[s]
+            e, st = _detect(ski, buffers, detector, s, sigma, lo, hi, ridge_filter, bool(black_ridges))
             by_source[s] = e
             if edges.any():  # a later source adds only its lines away from those found before
                 e = e & (distance_transform_edt(~edges) > _MERGE)
@@ -1034,7 +1044,9 @@ def _join_pairs(mesh, lines, first, strength, pairs):
 # comparison in the image
 
 
-def rasterize_lines(lines, camera, *, buffers=None, spacing=0.25):
+def rasterize_lines(
+    lines: LineSet | ArrayLike, camera: Camera, *, buffers: Buffers | None = None, spacing: float = 0.25
+) -> NDArray[np.bool_]:
     """The pixels an object-space line set covers in the image of ``camera``, for 2D comparisons.
 
     Parameters
@@ -1162,7 +1174,7 @@ class ImageSpace(_Entry):
     #: studies pass the trial's whole :class:`~meshlines.camera.Camera` as ``camera`` (not just its position)
     camera_objects = True
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
         p = self.check_params(params)

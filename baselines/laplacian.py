@@ -29,6 +29,8 @@ smoothing does.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -45,6 +47,11 @@ from ._project import (
     surface_point_from_barycentric,
 )
 from ._trace import clean_points, trace_points
+
+if TYPE_CHECKING:
+    from meshlines.mesh import Mesh
+
+    from ._result import BaselineResult
 
 __all__ = ["LaplacianSmoother", "laplacian_smooth", "Laplacian"]
 
@@ -76,10 +83,10 @@ class LaplacianSmoother:
     (True, True)
     """
 
-    def __init__(self, mesh):
+    def __init__(self, mesh: Mesh) -> None:
         self.mesh = check_mesh(mesh, what="the Laplacian baseline")
-        self._projector = None
-        self._locals = {}
+        self._projector: SurfaceProjector | None = None
+        self._locals: dict[int, _LocalProjector] = {}
 
     def _local(self, rings):
         hit = self._locals.get(rings)
@@ -88,12 +95,21 @@ class LaplacianSmoother:
         return hit
 
     @property
-    def projector(self):
+    def projector(self) -> SurfaceProjector:
         if self._projector is None:
             self._projector = SurfaceProjector(self.mesh.V, self.mesh.F)
         return self._projector
 
-    def smooth(self, curve, *, lam=0.5, iterations=10, projection="aabb", search_rings=2, closed=False):
+    def smooth(
+        self,
+        curve: SurfaceCurve | Sequence[int],
+        *,
+        lam: float = 0.5,
+        iterations: int = 10,
+        projection: str = "aabb",
+        search_rings: int = 2,
+        closed: bool = False,
+    ) -> BaselineResult:
         """Smooth ``curve`` by ``iterations`` umbrella steps of size ``lam``, each followed by projection.
 
         Parameters
@@ -151,7 +167,7 @@ class LaplacianSmoother:
             Y = X + lam * (0.5 * (prev + nxt) - X)
             Y[~free] = X[~free]
             if projection == "aabb":
-                new_pts, new_X = locate(Y[free])
+                new_pts, new_X = locate(Y[free])  # type: ignore[call-arg]  # the AABB projector's locate
                 # a foot point far from where the point was (further than its move plus an edge length) is
                 # on another sheet of the surface (a leg next to the belly): project it locally instead
                 prev_X = X[free]
@@ -166,7 +182,7 @@ class LaplacianSmoother:
                     new_X[jump] = loc_X
                     n_jumps += int(jump.sum())
             else:
-                new_pts, new_X = locate(Y[free], [p for p, f in zip(pts, free) if f])
+                new_pts, new_X = locate(Y[free], [p for p, f in zip(pts, free) if f])  # type: ignore[call-arg]
             k = 0
             for i in np.flatnonzero(free):
                 pts[i] = new_pts[k]
@@ -265,7 +281,7 @@ class _LocalProjector:
         return pts, pos
 
 
-def laplacian_smooth(mesh, curve, **params):
+def laplacian_smooth(mesh: Mesh, curve: SurfaceCurve | Sequence[int], **params: Any) -> BaselineResult:
     """Laplacian (umbrella) smoothing of a surface curve with reprojection, in one call.
 
     Builds a :class:`LaplacianSmoother` and calls :meth:`LaplacianSmoother.smooth`; see there for the

@@ -37,6 +37,8 @@ vertices): K/K0 = 0.17–0.24 at a Hausdorff distance of 0.6–0.8 mean edge len
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -47,6 +49,12 @@ from ._common import check_curve, check_mesh, check_weight, clean_input, finish,
 from ._deps import import_nlopt
 from ._project import SurfaceProjector
 from ._trace import trace_points
+
+if TYPE_CHECKING:
+    from meshlines.mesh import Mesh
+    from meshlines.surface_curve import SurfaceCurve
+
+    from ._result import BaselineResult
 
 __all__ = ["ManifoldSplineSolver", "fit_manifold_spline", "ManifoldSpline"]
 
@@ -123,31 +131,31 @@ class ManifoldSplineSolver:
     (True, True)
     """
 
-    def __init__(self, mesh):
+    def __init__(self, mesh: Mesh) -> None:
         self.mesh = check_mesh(mesh, what="the manifold-spline baseline")
-        self._projector = None
+        self._projector: SurfaceProjector | None = None
 
     @property
-    def projector(self):
+    def projector(self) -> SurfaceProjector:
         if self._projector is None:
             self._projector = SurfaceProjector(self.mesh.V, self.mesh.F)
         return self._projector
 
     def fit(
         self,
-        curve,
+        curve: SurfaceCurve | Sequence[int],
         *,
-        w_len=0.0,
-        w_bend=10.0,
-        w_fit=1.0,
-        w_prox=None,
-        spacing=0.5,
-        step="tangent",
-        max_iter=50,
-        tol=1e-4,
-        patience=3,
-        closed=False,
-    ):
+        w_len: float = 0.0,
+        w_bend: float = 10.0,
+        w_fit: float = 1.0,
+        w_prox: float | None = None,
+        spacing: float = 0.5,
+        step: str = "tangent",
+        max_iter: int = 50,
+        tol: float = 1e-4,
+        patience: int = 3,
+        closed: bool = False,
+    ) -> BaselineResult:
         """Optimise the spline energy over points on the surface and map the result to a surface curve.
 
         Parameters
@@ -262,7 +270,7 @@ class ManifoldSplineSolver:
                 y0 = np.zeros(2 * idx.size)
             else:
 
-                def unpack(y, Xk=Xk):
+                def unpack(y, Xk=Xk):  # type: ignore[misc]  # the free-step variant has no tangent frames
                     Z = Xk.copy()
                     Z[idx] = y.reshape(-1, 3)
                     return Z
@@ -339,7 +347,7 @@ class ManifoldSplineSolver:
         )
 
 
-def fit_manifold_spline(mesh, curve, **params):
+def fit_manifold_spline(mesh: Mesh, curve: SurfaceCurve | Sequence[int], **params: Any) -> BaselineResult:
     """Smooth a surface curve as a discrete spline in tension constrained to the surface, in one call.
 
     Builds a :class:`ManifoldSplineSolver` and calls :meth:`ManifoldSplineSolver.fit`; see there for the

@@ -28,6 +28,7 @@ Exact closed forms are evaluated in floating point; vertices lie on the surface 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,6 +36,9 @@ from meshlines._validation import check_in_range, check_int
 
 from .polynomial_surface import _check_coeffs, _cubic_derivatives, cubic_polynomial_surface
 from .subdivision import subdivide_midpoint
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "AnalyticSurface",
@@ -87,12 +91,12 @@ class AnalyticSurface:
     params: dict = field(default_factory=dict)
 
     @property
-    def gaussian_curvature(self):
+    def gaussian_curvature(self) -> NDArray[np.float64]:
         """K = k1·k2 per vertex."""
         return self.k1 * self.k2
 
     @property
-    def mean_curvature(self):
+    def mean_curvature(self) -> NDArray[np.float64]:
         """H = (k1 + k2)/2 per vertex (+1/R on a sphere with outward normals)."""
         return 0.5 * (self.k1 + self.k2)
 
@@ -218,7 +222,7 @@ def _periodic_quads(n_u, n_v, *, wrap_v):
 # ----------------------------------------------------------------------------------------------- surfaces
 
 
-def sphere(radius=1.0, *, subdivisions=3):
+def sphere(radius: float = 1.0, *, subdivisions: int = 3) -> AnalyticSurface:
     """Icosphere of the given radius with exact curvature.
 
     Parameters
@@ -262,7 +266,7 @@ def _ellipsoid_frame(P, axes):
     return _implicit_frame(grad, hess)
 
 
-def ellipsoid(a, b, c, *, resolution=3):
+def ellipsoid(a: float, b: float, c: float, *, resolution: int = 3) -> AnalyticSurface:
     """Ellipsoid x²/a² + y²/b² + z²/c² = 1 with exact curvature.
 
     Parameters
@@ -329,7 +333,7 @@ def ellipsoid(a, b, c, *, resolution=3):
     )
 
 
-def torus(R, r, *, n_major=48, n_minor=24):
+def torus(R: float, r: float, *, n_major: int = 48, n_minor: int = 24) -> AnalyticSurface:
     """Ring torus ((√(x² + y²) − R)² + z² = r², axis z, with closed-form curvature.
 
     Parameters
@@ -396,7 +400,9 @@ def torus(R, r, *, n_major=48, n_minor=24):
     )
 
 
-def cylinder(radius=1.0, height=2.0, *, n_around=32, n_along=9):
+def cylinder(
+    radius: float = 1.0, height: float = 2.0, *, n_around: int = 32, n_along: int = 9
+) -> AnalyticSurface:
     """Open circular cylinder x² + y² = ρ², −height/2 ≤ z ≤ height/2, with two boundary loops.
 
     Parameters
@@ -464,7 +470,9 @@ def _graph_frame(c, x, y):
     return _implicit_frame(grad, hess)
 
 
-def polynomial_graph(coeffs, *, n=41, extent=1.0, diagonal="same"):
+def polynomial_graph(
+    coeffs: ArrayLike, *, n: int = 41, extent: float = 1.0, diagonal: str = "same"
+) -> AnalyticSurface:
     """Graph of a cubic polynomial (the Table 1 surfaces) with exact curvature.
 
     Parameters
@@ -526,7 +534,7 @@ def polynomial_graph(coeffs, *, n=41, extent=1.0, diagonal="same"):
     )
 
 
-def saddle(*, n=41, extent=1.0, scale=1.0):
+def saddle(*, n: int = 41, extent: float = 1.0, scale: float = 1.0) -> AnalyticSurface:
     """Saddle z = scale·(x² − y²), a :func:`polynomial_graph` with A = scale, C = −scale.
 
     Parameters

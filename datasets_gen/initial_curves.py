@@ -24,12 +24,16 @@ from __future__ import annotations
 
 import json
 from importlib import resources
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from meshlines._validation import check_choice, check_int, check_rng
 
 from .polynomial_surface import _DIAGONALS, _grid_faces
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
 
 __all__ = [
     "random_control_vertices",
@@ -116,7 +120,14 @@ def _path_from_steps(steps, start, n, diagonal, *, name):
     return _check_ij_path(offsets + start, n, diagonal, name=name)
 
 
-def zigzag_path(pattern="hhdd", repeats=9, *, start=None, n=41, diagonal="same"):
+def zigzag_path(
+    pattern: str = "hhdd",
+    repeats: int = 9,
+    *,
+    start: tuple[int, int] | None = None,
+    n: int = 41,
+    diagonal: str = "same",
+) -> NDArray[np.int64]:
     """Open edge path that repeats a step pattern, e.g. (h h d d) × 9.
 
     Parameters
@@ -161,7 +172,9 @@ def zigzag_path(pattern="hhdd", repeats=9, *, start=None, n=41, diagonal="same")
     return _path_from_steps(pattern * repeats, start, n, diagonal, name="pattern")
 
 
-def staircase_path(kind="diagonal", *, n_edges=None, start=None, n=41):
+def staircase_path(
+    kind: str = "diagonal", *, n_edges: int | None = None, start: tuple[int, int] | None = None, n: int = 41
+) -> NDArray[np.int64]:
     """The two fixed staircases of the Table 1 calibration (``docs/method.md`` §3.3).
 
     Parameters
@@ -204,7 +217,7 @@ def _reference_ij():
     return np.array(json.loads(text)["grid_ij"], dtype=np.int64)
 
 
-def table1_reference_path(n=41):
+def table1_reference_path(n: int = 41) -> NDArray[np.int64]:
     """The stored 47-vertex reference curve (``table1_initial_curve.json``) as grid vertex indices.
 
     Parameters
@@ -234,7 +247,7 @@ def table1_reference_path(n=41):
     return _check_ij_path(_reference_ij(), n, "same", name="table1_initial_curve.json")
 
 
-def table1_initial_path(variant="hhdd9", *, n=41):
+def table1_initial_path(variant: str = "hhdd9", *, n: int = 41) -> NDArray[np.int64]:
     """Initial curve of the Table 1 experiment, by variant name.
 
     Parameters
@@ -273,7 +286,9 @@ def table1_initial_path(variant="hhdd9", *, n=41):
     return zigzag_path(pattern, repeats, n=n)
 
 
-def random_control_vertices(n_points, *, rng=None, n=41, margin=4):
+def random_control_vertices(
+    n_points: int, *, rng: int | np.random.Generator | None = None, n: int = 41, margin: int = 4
+) -> NDArray[np.int64]:
     """Distinct random grid vertices, away from the boundary, as control points of a user-style curve.
 
     Parameters

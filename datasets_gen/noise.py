@@ -7,11 +7,18 @@ a given seed a vertex's displacement does not depend on which other vertices are
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from meshlines._validation import check_in_range, check_mesh_arrays, check_rng, check_vertices
 
 from ._mesh_utils import mean_edge_length, vertex_normals
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
+
+    from .polynomial_surface import PolynomialSurface
 
 __all__ = ["geometric_noise", "normal_jitter", "parametric_noise", "tangential_jitter"]
 
@@ -52,7 +59,14 @@ def _surface_parts(surface, *, name="surface"):
     return check_vertices(V, name=f"{name}.V"), height
 
 
-def parametric_noise(surface, gamma, *, fixed=None, rng=None, recompute_height=True):
+def parametric_noise(
+    surface: PolynomialSurface,
+    gamma: float,
+    *,
+    fixed: ArrayLike | None = None,
+    rng: int | np.random.Generator | None = None,
+    recompute_height: bool = True,
+) -> NDArray[np.float64]:
     """Jitter the vertices of a height field in the parameter domain: x, y += U[−γ, γ].
 
     Parameters
@@ -103,7 +117,13 @@ def parametric_noise(surface, gamma, *, fixed=None, rng=None, recompute_height=T
     return out
 
 
-def geometric_noise(surface_or_V, gamma, *, fixed=None, rng=None):
+def geometric_noise(
+    surface_or_V: PolynomialSurface | ArrayLike,
+    gamma: float,
+    *,
+    fixed: ArrayLike | None = None,
+    rng: int | np.random.Generator | None = None,
+) -> NDArray[np.float64]:
     """Jitter vertices along the codomain of a height field: z += U[−γ, γ].
 
     Parameters
@@ -159,7 +179,14 @@ def _tangent_basis(N):
     return t1, t2
 
 
-def tangential_jitter(V, F, scale, *, fixed=None, rng=None):
+def tangential_jitter(
+    V: ArrayLike,
+    F: ArrayLike,
+    scale: float,
+    *,
+    fixed: ArrayLike | None = None,
+    rng: int | np.random.Generator | None = None,
+) -> NDArray[np.float64]:
     """Move every vertex randomly within its tangent plane.
 
     Parameters
@@ -210,7 +237,14 @@ def tangential_jitter(V, F, scale, *, fixed=None, rng=None):
     return out
 
 
-def normal_jitter(V, F, scale, *, fixed=None, rng=None):
+def normal_jitter(
+    V: ArrayLike,
+    F: ArrayLike,
+    scale: float,
+    *,
+    fixed: ArrayLike | None = None,
+    rng: int | np.random.Generator | None = None,
+) -> NDArray[np.float64]:
     """Move every vertex randomly along its area-weighted normal by U[−s, s], s = scale·ℓ̄.
 
     Parameters

@@ -209,7 +209,9 @@ def _neck_loop(F, sac_face):
     return np.array(loop, dtype=np.int64)
 
 
-def vessel_aneurysm_phantom(*, resolution=64, smooth_sigma=None, rng=None):
+def vessel_aneurysm_phantom(
+    *, resolution: int = 64, smooth_sigma: float | None = None, rng: int | np.random.Generator | None = None
+) -> PhantomMesh:
     """A curved vessel with a saccular aneurysm on the outer side of its bend, meshed from a binary volume.
 
     Geometry (canonical values, lengths in arbitrary units): the vessel is the set within distance
@@ -303,7 +305,9 @@ def vessel_aneurysm_phantom(*, resolution=64, smooth_sigma=None, rng=None):
 # ------------------------------------------------------------------------------------------ bone phantom
 
 
-def bone_phantom(*, resolution=64, smooth_sigma=None, rng=None):
+def bone_phantom(
+    *, resolution: int = 64, smooth_sigma: float | None = None, rng: int | np.random.Generator | None = None
+) -> PhantomMesh:
     """A femur-like bone meshed from a binary volume: a straight shaft with a ball-shaped head on an oblique
     neck at the top and two condyles at the bottom.
 
@@ -383,7 +387,7 @@ def _frog_file():
     return Path(pv_examples.__file__).resolve().parent / "frog_tissues.vti"
 
 
-def frog_tissue_phantom(label, *, smooth_sigma=None):
+def frog_tissue_phantom(label: int, *, smooth_sigma: float | None = None) -> PhantomMesh:
     """Surface of one tissue of pyvista's frog segmentation (``frog_tissues.vti``), if available locally.
 
     Parameters

@@ -24,11 +24,14 @@ the principal curvatures are the eigenvalues of −Hess f. Principal curvatures 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
 from meshlines._validation import check_choice, check_in_range, check_int, check_rng
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "PolynomialSurface",
@@ -51,7 +54,7 @@ class PrincipalCurvatures(NamedTuple):
     d2: np.ndarray
 
 
-def grid_index(i, j, n=41):
+def grid_index(i: ArrayLike, j: ArrayLike, n: int = 41) -> int | NDArray[np.int64]:
     """Index of grid vertex (i, j) in an ``n × n`` grid: ``j * n + i``.
 
     Parameters
@@ -173,11 +176,11 @@ class PolynomialSurface:
     diagonal: str
 
     @property
-    def spacing(self):
+    def spacing(self) -> float:
         """Grid spacing h = 2·extent/(n − 1) (0.05 for the defaults)."""
         return 2.0 * self.extent / (self.n - 1)
 
-    def height(self, x, y):
+    def height(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         """Exact height f(x, y); broadcasts over array inputs.
 
         Examples
@@ -189,13 +192,13 @@ class PolynomialSurface:
         x, y = np.broadcast_arrays(np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64))
         return _cubic_derivatives(self.coeffs, x, y)[0]
 
-    def gradient(self, x, y):
+    def gradient(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         """Exact gradient (f_x, f_y), shape ``(..., 2)``."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64))
         _, fx, fy, *_ = _cubic_derivatives(self.coeffs, x, y)
         return np.stack([fx, fy], axis=-1)
 
-    def normal(self, x, y):
+    def normal(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         """Exact upward unit normal (−f_x, −f_y, 1)/√(1 + f_x² + f_y²), shape ``(..., 3)``.
 
         Examples
@@ -209,7 +212,7 @@ class PolynomialSurface:
         N = np.stack([-fx, -fy, np.ones_like(fx)], axis=-1)
         return N / np.linalg.norm(N, axis=-1, keepdims=True)
 
-    def principal_curvatures(self, x, y):
+    def principal_curvatures(self, x: ArrayLike, y: ArrayLike) -> PrincipalCurvatures:
         """Exact principal curvatures and directions of the graph at (x, y).
 
         Computed from the first fundamental form (E, F, G) = (1 + f_x², f_x f_y, 1 + f_y²) and the second
@@ -268,7 +271,9 @@ class PolynomialSurface:
         return PrincipalCurvatures(k1, k2, d1, d2)
 
 
-def random_cubic_coefficients(delta, *, rng=None):
+def random_cubic_coefficients(
+    delta: float, *, rng: int | np.random.Generator | None = None
+) -> NDArray[np.float64]:
     """Draw the seven coefficients A…G independently from U[−δ, δ].
 
     Parameters
@@ -301,7 +306,9 @@ def random_cubic_coefficients(delta, *, rng=None):
     return gen.uniform(-delta, delta, size=7)
 
 
-def cubic_polynomial_surface(coeffs, *, n=41, extent=1.0, diagonal="same"):
+def cubic_polynomial_surface(
+    coeffs: ArrayLike, *, n: int = 41, extent: float = 1.0, diagonal: str = "same"
+) -> PolynomialSurface:
     """Mesh the graph of a cubic polynomial on a regular ``n × n`` vertex grid.
 
     Parameters
@@ -351,7 +358,9 @@ def cubic_polynomial_surface(coeffs, *, n=41, extent=1.0, diagonal="same"):
     return PolynomialSurface(V=V, F=F, coeffs=c, xy=xy, n=n, extent=extent, diagonal=diagonal)
 
 
-def random_cubic_surface(delta, *, rng=None, **grid):
+def random_cubic_surface(
+    delta: float, *, rng: int | np.random.Generator | None = None, **grid: Any
+) -> PolynomialSurface:
     """Random cubic height field: :func:`random_cubic_coefficients` then :func:`cubic_polynomial_surface`.
 
     Parameters

@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from meshlines._validation import check_in_range, check_int, check_mesh_arrays
 
 from ._mesh_utils import face_normals_unnormalised, manifold_problems, unique_edges
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
+
 __all__ = ["remesh_isotropic", "subdivide_midpoint"]
 
 
-def subdivide_midpoint(V, F):
+def subdivide_midpoint(V: ArrayLike, F: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """Split every triangle into four by inserting one shared midpoint per edge.
 
     Parameters
@@ -98,7 +103,14 @@ def _sharp_edges(V, F, angle_deg):
     return ks[:-1][same][sharp]
 
 
-def remesh_isotropic(V, F, target_edge_length, *, iterations=3, protect_angle_deg=None):
+def remesh_isotropic(
+    V: ArrayLike,
+    F: ArrayLike,
+    target_edge_length: float,
+    *,
+    iterations: int = 3,
+    protect_angle_deg: float | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """Isotropic remeshing towards a target edge length with CGAL's Polygon Mesh Processing.
 
     Parameters

@@ -31,11 +31,16 @@ True
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._validation import check_vec3
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["Camera", "entry_keywords"]
 
@@ -78,7 +83,7 @@ class Camera:
 
     position: tuple
     focal_point: tuple = (0.0, 0.0, 0.0)
-    view_up: tuple = None
+    view_up: tuple | None = None
     view_angle: float = 30.0
     parallel: bool = False
     parallel_scale: float = 1.0
@@ -120,16 +125,16 @@ class Camera:
     @classmethod
     def fit(
         cls,
-        V,
+        V: ArrayLike,
         *,
-        direction=(0.0, 0.0, 1.0),
-        view_up=None,
-        parallel=False,
-        view_angle=30.0,
-        margin=1.1,
-        width=800,
-        height=600,
-    ):
+        direction: ArrayLike = (0.0, 0.0, 1.0),
+        view_up: tuple[float, float, float] | None = None,
+        parallel: bool = False,
+        view_angle: float = 30.0,
+        margin: float = 1.1,
+        width: int = 800,
+        height: int = 600,
+    ) -> Camera:
         """A camera that sees all of the points ``V`` from ``direction`` (towards the viewer).
 
         The focal point is the bounding-box centre; the bounding sphere (radius ``r``, times ``margin``) fits
@@ -162,11 +167,11 @@ class Camera:
         dist = r / math.sin(half_min)
         return cls(tuple(c + d * dist), tuple(c), view_up, view_angle, False, 1.0, width, height)
 
-    def with_size(self, width, height):
+    def with_size(self, width: int, height: int) -> Camera:
         """The same camera rendering ``width × height`` pixels."""
         return replace(self, width=width, height=height)
 
-    def orbit(self, angle, axis=None):
+    def orbit(self, angle: float, axis: ArrayLike | None = None) -> Camera:
         """The camera rotated by ``angle`` degrees about ``axis`` (default ``view_up``) through the focal point.
 
         Used for frame-coherence measurements (small camera rotations).
@@ -185,25 +190,25 @@ class Camera:
     # geometry
 
     @property
-    def forward(self):
+    def forward(self) -> NDArray[np.float64]:
         """(3,) unit viewing direction (from the eye towards the focal point)."""
         return _unit(np.subtract(self.focal_point, self.position))
 
-    def basis(self):
+    def basis(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """(right, up, forward): the orthonormal camera frame, ``right = forward × up``."""
         f = self.forward
-        r = _unit(np.cross(f, self.view_up))
+        r = _unit(np.cross(f, np.asarray(self.view_up)))
         u = np.cross(r, f)
         return r, u, f
 
     @property
-    def focal_length(self):
+    def focal_length(self) -> float:
         """Pixels per unit of ``x/depth`` (perspective) or per world unit (parallel)."""
         if self.parallel:
             return self.height / (2 * self.parallel_scale)
         return self.height / (2 * math.tan(math.radians(self.view_angle) / 2))
 
-    def to_viewer(self, points):
+    def to_viewer(self, points: ArrayLike) -> NDArray[np.float64]:
         """(k, 3) unit vectors from ``points`` towards the viewer (``−forward`` for parallel cameras)."""
         P = np.asarray(points, dtype=np.float64).reshape(-1, 3)
         if self.parallel:
@@ -212,13 +217,13 @@ class Camera:
         n = np.linalg.norm(d, axis=1, keepdims=True)
         return np.divide(d, n, out=np.zeros_like(d), where=n > 0)
 
-    def lines_kwargs(self):
+    def lines_kwargs(self) -> dict[str, tuple[float, ...]]:
         """``{'view': direction}`` (parallel) or ``{'camera': position}`` for the view-dependent line methods."""
         if self.parallel:
             return {"view": tuple(float(v) for v in -self.forward)}
         return {"camera": self.position}
 
-    def project(self, points):
+    def project(self, points: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Pixel coordinates and depths of ``points``.
 
         Returns
@@ -242,7 +247,7 @@ class Camera:
         xy = np.stack([self.width / 2 + sx, self.height / 2 - sy], axis=1)
         return xy, z
 
-    def unproject(self, xy, depth):
+    def unproject(self, xy: ArrayLike, depth: ArrayLike) -> NDArray[np.float64]:
         """World points at pixel coordinates ``xy`` (k, 2) and depths ``depth`` (k,): :meth:`project`'s inverse."""
         XY = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
         z = np.asarray(depth, dtype=np.float64).reshape(-1)
@@ -259,7 +264,7 @@ class Camera:
     # --------------------------------------------------------------------------------------------------------
     # pyvista and serialisation
 
-    def apply(self, plotter):
+    def apply(self, plotter: Any) -> Any:
         """Set a pyvista plotter's camera to this one (window size included)."""
         plotter.window_size = [self.width, self.height]
         cam = plotter.camera
@@ -272,7 +277,7 @@ class Camera:
         plotter.reset_camera_clipping_range()
         return plotter
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict; :meth:`from_dict` inverts it."""
         d = asdict(self)
         for k in ("position", "focal_point", "view_up"):
@@ -280,7 +285,7 @@ class Camera:
         return d
 
     @classmethod
-    def from_dict(cls, d):
+    def from_dict(cls, d: dict[str, Any]) -> Camera:
         """A camera from :meth:`to_dict` output; unknown keys raise ``ValueError``."""
         if not isinstance(d, dict):
             raise TypeError(f"camera: expected a dict, got {type(d).__name__}")
@@ -293,7 +298,7 @@ class Camera:
         return cls(**d)
 
 
-def entry_keywords(entry, camera, *, light=None):
+def entry_keywords(entry: Any, camera: Camera, *, light: Iterable[float] | None = None) -> dict[str, Any]:
     """The camera (and light) keywords a registered line entry accepts, for ``camera``.
 
     An entry with ``camera_objects = True`` (image-based methods) gets the whole :class:`Camera`; one that
@@ -310,7 +315,7 @@ def entry_keywords(entry, camera, *, light=None):
     ({'camera': (0.0, 0.0, 5.0)}, {})
     """
     defaults = getattr(entry, "defaults", {}) or {}
-    out = {}
+    out: dict[str, Any] = {}
     if getattr(entry, "camera_objects", False):
         out["camera"] = camera
     elif "camera" in defaults and (not camera.parallel or "view" not in defaults):

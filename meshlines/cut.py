@@ -132,7 +132,7 @@ def _check_curve(mesh, curve):
     return curve
 
 
-def cut_mesh(mesh, curve, *, tol=1e-9):
+def cut_mesh(mesh: Mesh, curve: SurfaceCurve, *, tol: float = 1e-9) -> CutResult:
     """Split ``mesh`` along ``curve`` into the parts on the curve's left and right.
 
     Parameters
@@ -169,8 +169,8 @@ def cut_mesh(mesh, curve, *, tol=1e-9):
     curve = _check_curve(mesh, curve)
     V0, F0 = mesh.V, mesh.F
     n0 = len(V0)
-    new_pos = []
-    edge_pts = {}  # (a, b) -> list of (s, vid)
+    new_pos: list[np.ndarray] = []
+    edge_pts: dict[tuple[int, int], list[tuple[float, int]]] = {}  # (a, b) -> list of (s, vid)
 
     def vid_of(p):
         if p.kind == VERTEX:
@@ -195,7 +195,7 @@ def cut_mesh(mesh, curve, *, tol=1e-9):
     pts = [pts[i] for i in keep]
     vids = [vids[i] for i in keep]
     if len(set(vids)) != len(vids):
-        seen = {}
+        seen: dict[int, int] = {}
         for i, v in enumerate(vids):
             if v in seen:
                 raise CurveError(
@@ -209,7 +209,7 @@ def cut_mesh(mesh, curve, *, tol=1e-9):
 
     # chords per face, and the cut edges
     n_seg = len(vids) if curve.closed else len(vids) - 1
-    chords = {}
+    chords: dict[int, list[tuple[int, int]]] = {}
     cut_edges = []
     for i in range(n_seg):
         j = (i + 1) % len(vids)
@@ -229,7 +229,7 @@ def cut_mesh(mesh, curve, *, tol=1e-9):
     keep_face = np.ones(len(F0), dtype=bool)
     keep_face[touched] = False
     new_faces = [F0[keep_face]]
-    extra = []
+    extra: list[list[int]] = []
     face_area2 = 2 * mesh.face_areas
     for f in touched.tolist():
         poly = []

@@ -15,7 +15,7 @@ from meshlines.surface_curve import SurfaceCurve
 __all__ = ["total_curvature", "curvature_ratio"]
 
 
-def total_curvature(curve):
+def total_curvature(curve: SurfaceCurve) -> float:
     """Total absolute discrete geodesic curvature K = Σ|κ_i| of a curve on a mesh, in radians.
 
     Parameters
@@ -81,7 +81,7 @@ def _curvature_value(x, name):
     return v
 
 
-def curvature_ratio(curve, initial):
+def curvature_ratio(curve: SurfaceCurve | float, initial: SurfaceCurve | float) -> float:
     """Ratio K'/K0 of the total geodesic curvature of a curve to that of the initial curve.
 
     Parameters

@@ -8,9 +8,12 @@ small vector field) with the analytic values of a synthetic surface, e.g. the po
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["curvature_error", "CurvatureErrorStats"]
 
@@ -35,7 +38,9 @@ def _as_float(x, name):
         raise TypeError(f"{name}: cannot convert to a float array ({e})") from e
 
 
-def curvature_error(estimated, exact, *, weights=None, ignore_nan=False):
+def curvature_error(
+    estimated: ArrayLike, exact: ArrayLike, *, weights: ArrayLike | None = None, ignore_nan: bool = False
+) -> CurvatureErrorStats:
     """Maximum, mean, RMS and relative RMS error of an estimated per-vertex field.
 
     Parameters

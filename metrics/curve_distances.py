@@ -16,8 +16,14 @@ distance of ``docs/method.md`` §3.1, which sees only the worst point.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from ._polyline import _as_polyline, _distance_to_polyline, _resolve_step, _sample_blocks
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from meshlines.surface_curve import SurfaceCurve
 
 __all__ = ["mean_distance", "rms_distance"]
 
@@ -43,7 +49,9 @@ def _both(A, B, tol):
     return _directed_moments(A, B, step), _directed_moments(B, A, step)
 
 
-def mean_distance(A, B, *, tol=None):
+def mean_distance(
+    A: SurfaceCurve | ArrayLike, B: SurfaceCurve | ArrayLike, *, tol: float | None = None
+) -> float:
     """Symmetrised arc-length mean of the distance between two polylines.
 
     Parameters
@@ -93,7 +101,9 @@ def mean_distance(A, B, *, tol=None):
     return 0.5 * (mA + mB)
 
 
-def rms_distance(A, B, *, tol=None):
+def rms_distance(
+    A: SurfaceCurve | ArrayLike, B: SurfaceCurve | ArrayLike, *, tol: float | None = None
+) -> float:
     """Symmetrised arc-length root-mean-square distance between two polylines.
 
     Parameters

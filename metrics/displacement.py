@@ -8,10 +8,15 @@ its region.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from meshlines._validation import check_vertices
 from meshlines.surface_curve import SurfaceCurve
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["max_relative_displacement"]
 
@@ -28,7 +33,9 @@ def _points(X, name):
     return check_vertices(arr, name=name)
 
 
-def max_relative_displacement(positions, origins, radii):
+def max_relative_displacement(
+    positions: SurfaceCurve | ArrayLike, origins: ArrayLike, radii: ArrayLike
+) -> float:
     """Largest ratio ‖x_i − o_i‖ / T_i of point displacement to allowable radius.
 
     Parameters

@@ -7,7 +7,12 @@ within the same (#iteration, δ, noise) group. The t = 0 row is therefore 100 by
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["distance_percent", "distance_percent_by_group"]
 
@@ -19,7 +24,7 @@ def _float_array(x, name):
         raise TypeError(f"{name}: cannot convert to a float array ({e})") from e
 
 
-def distance_percent(d, d_geodesic):
+def distance_percent(d: ArrayLike, d_geodesic: ArrayLike) -> float | NDArray[np.float64]:
     """Distance as a percentage of the straightest-geodesic distance, 100 · d / d(t = 0).
 
     Parameters
@@ -95,7 +100,9 @@ def _group_ids(groups, n):
     return labels, inv
 
 
-def distance_percent_by_group(values, groups, is_reference):
+def distance_percent_by_group(
+    values: ArrayLike, groups: ArrayLike, is_reference: ArrayLike
+) -> NDArray[np.float64]:
     """100 · d / d_ref within each group of a results table, with exactly one reference row per group.
 
     Parameters

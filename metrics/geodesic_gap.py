@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from meshlines._validation import check_in_range
 from meshlines.geometry import angular_coordinate, geodesic_curvature
 from meshlines.surface_curve import EDGE, VERTEX
+
+if TYPE_CHECKING:
+    from meshlines.surface_curve import SurfaceCurve
 
 __all__ = ["GeodesicGap", "geodesic_gap"]
 
@@ -36,7 +40,9 @@ class GeodesicGap(NamedTuple):
     tol: float
 
 
-def geodesic_gap(curve, *, fixed=None, tol=1e-6):
+def geodesic_gap(
+    curve: SurfaceCurve, *, fixed: Sequence[bool] | Sequence[int] | None = None, tol: float = 1e-6
+) -> GeodesicGap:
     """How far a surface curve is from a locally shortest (geodesic) path, as an angle.
 
     Parameters

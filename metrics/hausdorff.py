@@ -8,7 +8,14 @@ the metric d of Table 1).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ._polyline import _as_polyline, _distance_to_polyline, _resolve_step, _sample_blocks
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from meshlines.surface_curve import SurfaceCurve
 
 __all__ = ["hausdorff_distance", "directed_hausdorff_distance"]
 
@@ -20,7 +27,13 @@ def _directed(A, B, step):
     return best
 
 
-def directed_hausdorff_distance(A, B, *, tol=None, h=None):
+def directed_hausdorff_distance(
+    A: SurfaceCurve | ArrayLike,
+    B: SurfaceCurve | ArrayLike,
+    *,
+    tol: float | None = None,
+    h: float | None = None,
+) -> float:
     """Directed Hausdorff distance sup_{a∈A} min_{b∈B} ‖a − b‖ from polyline A to polyline B.
 
     Parameters
@@ -74,7 +87,13 @@ def directed_hausdorff_distance(A, B, *, tol=None, h=None):
     return _directed(A, B, step)
 
 
-def hausdorff_distance(A, B, *, tol=None, h=None):
+def hausdorff_distance(
+    A: SurfaceCurve | ArrayLike,
+    B: SurfaceCurve | ArrayLike,
+    *,
+    tol: float | None = None,
+    h: float | None = None,
+) -> float:
     """Symmetric Hausdorff distance max(h(A, B), h(B, A)) between two polylines in R³.
 
     Parameters

@@ -7,9 +7,16 @@ ratio of ``docs/method.md`` §3.1.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._polyline import _as_polyline
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from meshlines.surface_curve import SurfaceCurve
 
 __all__ = ["length_ratio"]
 
@@ -18,7 +25,7 @@ def _length(P):
     return float(np.linalg.norm(np.diff(P, axis=0), axis=1).sum())
 
 
-def length_ratio(curve, initial):
+def length_ratio(curve: SurfaceCurve | ArrayLike, initial: SurfaceCurve | ArrayLike) -> float:
     """Ratio L'/L0 of the length of ``curve`` to that of ``initial``.
 
     Parameters

@@ -35,7 +35,8 @@ from __future__ import annotations
 
 import math
 import numbers
-from typing import NamedTuple
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from scipy.sparse import coo_matrix
@@ -46,6 +47,9 @@ from meshlines._validation import check_choice, check_in_range
 from meshlines.camera import Camera
 from meshlines.lines import LineSet
 from meshlines.mesh import Mesh
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "LineMatch",
@@ -170,7 +174,7 @@ def _positive(S):
     return S[np.linalg.norm(S[:, 1] - S[:, 0], axis=1) > 0]
 
 
-def _pair(A, B, names):
+def _pair(A, B, names) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
     (A, B), d = _dims([_as_segments(A, name=names[0]), _as_segments(B, name=names[1])], names)
     return _positive(A), _positive(B), d
 
@@ -439,7 +443,13 @@ def _covered_fraction(A, B, tol):
 # public metrics
 
 
-def line_precision_recall(candidate, reference, *, tol=0.01, scale="reference"):
+def line_precision_recall(
+    candidate: LineSet | ArrayLike,
+    reference: LineSet | ArrayLike,
+    *,
+    tol: float = 0.01,
+    scale: str | Mesh | float = "reference",
+) -> LineMatch:
     """Length-weighted precision, recall and F1 of a candidate line set against a reference.
 
     Parameters
@@ -528,7 +538,13 @@ def line_precision_recall(candidate, reference, *, tol=0.01, scale="reference"):
     return LineMatch(p, r, f1, ma, la, mb, lb)
 
 
-def line_chamfer_distance(A, B, *, spacing=1e-3, scale="union"):
+def line_chamfer_distance(
+    A: LineSet | ArrayLike,
+    B: LineSet | ArrayLike,
+    *,
+    spacing: float = 1e-3,
+    scale: str | Mesh | float = "union",
+) -> float:
     """Chamfer distance between two line sets: the mean of the two directed arc-length mean distances.
 
     Parameters
@@ -592,7 +608,13 @@ def line_chamfer_distance(A, B, *, spacing=1e-3, scale="union"):
     return 0.5 * (mab + mba)
 
 
-def line_hausdorff_distance(A, B, *, spacing=1e-3, scale="union"):
+def line_hausdorff_distance(
+    A: LineSet | ArrayLike,
+    B: LineSet | ArrayLike,
+    *,
+    spacing: float = 1e-3,
+    scale: str | Mesh | float = "union",
+) -> float:
     """Symmetric Hausdorff distance between two line sets (as point sets).
 
     Parameters
@@ -670,7 +692,7 @@ def _fragments(S):
     return int(np.unique(lab[nodes[:, 0]]).size)
 
 
-def fragment_statistics(lines):
+def fragment_statistics(lines: LineSet | ArrayLike) -> FragmentStats:
     """Total length, number of fragments (polylines) and mean fragment length of a line set.
 
     Parameters
@@ -729,7 +751,14 @@ def _compare(A, B, d, *, tol, scale, spacing):
     return LineComparison(m.precision, m.recall, m.f1, ch, hd)
 
 
-def line_robustness(clean, noisy, *, tol=0.01, scale="reference", spacing=1e-3):
+def line_robustness(
+    clean: LineSet | ArrayLike,
+    noisy: LineSet | ArrayLike,
+    *,
+    tol: float = 0.01,
+    scale: str | Mesh | float = "reference",
+    spacing: float = 1e-3,
+) -> LineComparison:
     """Agreement of lines extracted on a noisy mesh with the lines of the clean mesh.
 
     Parameters
@@ -783,7 +812,7 @@ def line_robustness(clean, noisy, *, tol=0.01, scale="reference", spacing=1e-3):
     )
 
 
-def project_lines(lines, camera):
+def project_lines(lines: LineSet | ArrayLike, camera: Camera) -> NDArray[np.float64]:
     """Segments in pixel coordinates: the projection of a 3-D line set by a camera.
 
     Parameters
@@ -833,7 +862,15 @@ def project_lines(lines, camera):
     return np.ascontiguousarray(xy)
 
 
-def frame_change(lines0, lines1, *, camera=None, tol=0.01, scale="reference", spacing=1e-3):
+def frame_change(
+    lines0: LineSet | ArrayLike,
+    lines1: LineSet | ArrayLike,
+    *,
+    camera: Camera | None = None,
+    tol: float = 0.01,
+    scale: str | Mesh | float = "reference",
+    spacing: float = 1e-3,
+) -> LineComparison:
     """How much a line set changes between two frames: matching and distances of the second to the first.
 
     Parameters
@@ -911,8 +948,16 @@ def _as_3d(lines, name):
 
 
 def frame_coherence(
-    extract, mesh, camera, *, angles=(1.0, 2.0, 5.0), axis=None, space="object", tol=0.01, spacing=1e-3
-):
+    extract: Callable[[Mesh, Camera], LineSet | ArrayLike],
+    mesh: Mesh,
+    camera: Camera,
+    *,
+    angles: Sequence[float] = (1.0, 2.0, 5.0),
+    axis: ArrayLike | None = None,
+    space: str = "object",
+    tol: float = 0.01,
+    spacing: float = 1e-3,
+) -> tuple[FrameCoherence, ...]:
     """Frame coherence of a line extractor: how much its lines change when the camera orbits a little.
 
     Parameters

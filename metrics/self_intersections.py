@@ -9,6 +9,8 @@ not self-intersect).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from scipy.spatial import cKDTree
 
@@ -16,6 +18,9 @@ from meshlines._validation import check_in_range
 from meshlines.surface_curve import SurfaceCurve
 
 from ._polyline import _as_polyline, _bbox_diagonal, _segment_segment_distance
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["count_self_intersections"]
 
@@ -86,7 +91,9 @@ def _self_intersection_pairs(P, closed, tol):
     return np.stack([i[hit], j[hit]], axis=1)
 
 
-def count_self_intersections(curve, *, tol=None, closed=None):
+def count_self_intersections(
+    curve: SurfaceCurve | ArrayLike, *, tol: float | None = None, closed: bool | None = None
+) -> int:
     """Number of pairs of non-adjacent segments of a polyline that touch or cross (distance ≤ ``tol``).
 
     Parameters

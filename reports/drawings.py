@@ -38,9 +38,18 @@ import json
 import math
 import numbers
 import re
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from os import PathLike
+
+    from meshlines.camera import Camera
+    from meshlines.lines import LineSet
+    from meshlines.mesh import Mesh
 
 __all__ = ["drawing_svg", "drawing_png", "stroke_weights", "line_family", "LINE_COLORS", "HIDDEN", "WEIGHTS"]
 
@@ -385,24 +394,24 @@ def _svg_group(runs, colors, precision, group_id, attrs, width_scale=1.0):
 
 
 def drawing_svg(
-    mesh,
-    linesets,
-    camera,
-    path=None,
+    mesh: Mesh,
+    linesets: LineSet | Sequence[LineSet],
+    camera: Camera,
+    path: str | PathLike[str] | None = None,
     *,
-    hidden="remove",
-    contours=None,
-    method="raycast",
-    stroke_width=(0.4, 2.4),
-    opacity=1.0,
-    weights="quantile",
-    colors=None,
-    background="white",
-    title=None,
-    precision=2,
-    dash=(4.0, 3.0),
-    visibility=None,
-):
+    hidden: str = "remove",
+    contours: bool | str | None = None,
+    method: str = "raycast",
+    stroke_width: float | tuple[float, float] = (0.4, 2.4),
+    opacity: float | tuple[float, float] = 1.0,
+    weights: str = "quantile",
+    colors: dict[str, Any] | None = None,
+    background: str | None = "white",
+    title: str | None = None,
+    precision: int = 2,
+    dash: tuple[float, float] = (4.0, 3.0),
+    visibility: dict[str, Any] | None = None,
+) -> str:
     """A standalone SVG line drawing of feature lines seen by ``camera``.
 
     Parameters
@@ -582,24 +591,24 @@ def _polydata(pv, pieces):
 
 
 def drawing_png(
-    mesh,
-    linesets,
-    camera,
-    path,
+    mesh: Mesh,
+    linesets: LineSet | Sequence[LineSet],
+    camera: Camera,
+    path: str | PathLike[str],
     *,
-    surface="shaded",
-    hidden="remove",
-    contours=None,
-    method="raycast",
-    line_width=(1.0, 3.0),
-    opacity=1.0,
-    weights="quantile",
-    colors=None,
-    background="white",
-    lift=2.0,
-    dash=(6.0, 4.0),
-    visibility=None,
-):
+    surface: str | None = "shaded",
+    hidden: str = "remove",
+    contours: bool | str | None = None,
+    method: str = "raycast",
+    line_width: float | tuple[float, float] = (1.0, 3.0),
+    opacity: float | tuple[float, float] = 1.0,
+    weights: str = "quantile",
+    colors: dict[str, Any] | None = None,
+    background: str = "white",
+    lift: float = 2.0,
+    dash: tuple[float, float] = (6.0, 4.0),
+    visibility: dict[str, Any] | None = None,
+) -> Path:
     """Render feature lines over the surface with pyvista off-screen, exactly as ``camera`` sees them.
 
     Parameters

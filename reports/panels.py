@@ -11,10 +11,14 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Sequence
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from os import PathLike
 
 __all__ = ["render_panels", "PanelsResult", "auto_camera"]
 
@@ -104,26 +108,26 @@ def _panel_camera(mesh, pts, nrm, regions, *, camera, size):
 
 
 def render_panels(
-    panels,
-    path,
+    panels: dict[Any, Any],
+    path: str | PathLike[str],
     *,
-    caption="",
-    title="",
-    cell_size=(400, 300),
-    camera="cell",
-    lift=0.2,
-    thickness=1.5,
-    notes=None,
-    labels=True,
-    view="auto",
-    rings=2,
-    transparent=False,
-    formats=("png",),
-    dpi=None,
-    export=True,
-    legend=None,
-    stamp=True,
-):
+    caption: str = "",
+    title: str = "",
+    cell_size: tuple[int, int] = (400, 300),
+    camera: str = "cell",
+    lift: float = 0.2,
+    thickness: float = 1.5,
+    notes: dict[Any, str] | None = None,
+    labels: bool = True,
+    view: str = "auto",
+    rings: int = 2,
+    transparent: bool = False,
+    formats: Sequence[str] = ("png",),
+    dpi: int | None = None,
+    export: bool = True,
+    legend: list[tuple[str, str]] | None = None,
+    stamp: bool = True,
+) -> PanelsResult:
     """Render a grid of panels and compose them into one PNG.
 
     Parameters
@@ -311,7 +315,7 @@ def render_panels(
 
     (cell_dir / "index.json").write_text(dumps(index, indent=1, ensure_ascii=False), encoding="utf-8")
     if legend is None:
-        seen = {}
+        seen: dict[Any, Any] = {}
         for panel, _prep in prepared.values():
             for label, _, col in _named_curves(panel["curves"], panel.get("colors")):
                 if col not in seen.values():  # one key entry per colour

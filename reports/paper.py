@@ -16,7 +16,7 @@ TABLE1_KEYS = ("iterations", "t", "delta", "parametric_noise", "geometric_noise"
 TABLE1_VALUES = ("kappa_before", "kappa_after", "ratio", "hausdorff_x100", "hausdorff_percent")
 
 
-def paper_table1():
+def paper_table1() -> Table:
     """Table 1 of Lawonn et al. (2014), re-typed, read from ``meshlines/data/table1_paper.csv``.
 
     Returns
@@ -45,7 +45,7 @@ def paper_table1():
     text = resources.files("meshlines").joinpath("data/table1_paper.csv").read_text(encoding="utf-8")
     rows = []
     for i, rec in enumerate(csv.DictReader(io.StringIO(text)), start=1):
-        row = {"row": i, "iterations": int(rec["iterations"])}
+        row: dict[str, float] = {"row": i, "iterations": int(rec["iterations"])}
         for k in TABLE1_KEYS[1:] + TABLE1_VALUES:
             row[k] = float(rec[k])
         rows.append(row)

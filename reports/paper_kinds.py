@@ -65,7 +65,7 @@ def _norm(text):
     return "".join(ch for ch in str(text).lower() if ch.isalnum())
 
 
-def detect_kind(study):
+def detect_kind(study: str | None) -> str | None:
     """The paper report kind whose name the study name contains (ignoring case, ``-``, ``_`` and ``.``),
     or ``None``.
 

@@ -7,11 +7,18 @@ provenance caption under the plot), so they look like the other report figures.
 from __future__ import annotations
 
 import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._rows import to_float
 from .plots import _CYCLE, _figure, _save
+
+if TYPE_CHECKING:
+    from os import PathLike
+
+    from .table import Table
 
 __all__ = ["plot_histories", "plot_category_means"]
 
@@ -24,22 +31,22 @@ def _as_runs(value):
 
 
 def plot_histories(
-    series,
-    path,
+    series: dict[str, Any],
+    path: str | PathLike[str],
     *,
-    caption="",
-    title="",
-    ylabel="K / K0",
-    xlabel="iteration",
-    styles=None,
-    targets=None,
-    ncols=None,
-    size=None,
-    dpi=100,
-    ylim=None,
-    share_y=True,
-    end_labels=None,
-):
+    caption: str = "",
+    title: str = "",
+    ylabel: str = "K / K0",
+    xlabel: str = "iteration",
+    styles: dict[str, Any] | None = None,
+    targets: dict[str, float] | None = None,
+    ncols: int | None = None,
+    size: tuple[float, float] | None = None,
+    dpi: int = 100,
+    ylim: tuple[float, float] | None = None,
+    share_y: bool = True,
+    end_labels: dict[str, Any] | None = None,
+) -> Path:
     """Per-iteration values in a grid of panels, one line per configuration.
 
     Parameters
@@ -94,7 +101,7 @@ def plot_histories(
     styles = styles or {}
     targets = targets or {}
     labels_seen = {}
-    colours = {}
+    colours: dict[Any, Any] = {}
     end_labels = end_labels or {}
     for ax, (panel, lines) in zip(axes, series.items(), strict=False):
         ends = []
@@ -162,20 +169,20 @@ def _place_end_labels(ax, ends, *, gap=0.07):
 
 
 def plot_category_means(
-    table,
-    path,
+    table: Table | list[dict[str, Any]],
+    path: str | PathLike[str],
     *,
-    category,
-    metrics,
-    hue=None,
-    labels=None,
-    references=None,
-    caption="",
-    title="",
-    size=None,
-    dpi=100,
-    order=None,
-):
+    category: str,
+    metrics: list[str],
+    hue: str | None = None,
+    labels: dict[str, str] | None = None,
+    references: dict[str, Any] | None = None,
+    caption: str = "",
+    title: str = "",
+    size: tuple[float, float] | None = None,
+    dpi: int = 100,
+    order: list[Any] | None = None,
+) -> Path:
     """Means with interval bars of several metrics by category (and hue), one panel per metric.
 
     Parameters

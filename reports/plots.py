@@ -11,11 +11,18 @@ from __future__ import annotations
 
 import math
 import textwrap
+from collections.abc import Callable, Iterable
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._rows import get_field, method_name, method_of, to_float
+
+if TYPE_CHECKING:
+    from os import PathLike
+
+    from .table import Table
 
 __all__ = ["plot_convergence", "plot_pareto", "plot_table1"]
 
@@ -169,16 +176,16 @@ def _runs(value):
 
 
 def plot_convergence(
-    histories,
-    path,
+    histories: dict[str, Any],
+    path: str | PathLike[str],
     *,
-    caption="",
-    title="Convergence of K/K0",
-    targets=None,
-    size=(8.0, 4.5),
-    dpi=100,
-    log=False,
-):
+    caption: str = "",
+    title: str = "Convergence of K/K0",
+    targets: dict[str, float] | None = None,
+    size: tuple[float, float] = (8.0, 4.5),
+    dpi: int = 100,
+    log: bool = False,
+) -> Path:
     """K/K0 per iteration, one line per configuration.
 
     Parameters
@@ -284,21 +291,21 @@ def _pareto_front(points):
 
 
 def plot_pareto(
-    rows,
-    path,
+    rows: Iterable[dict[str, Any]],
+    path: str | PathLike[str],
     *,
-    x="hausdorff",
-    y="ratio",
-    caption="",
-    title="Smoothness vs. closeness",
-    confidence=0.95,
-    size=(8.0, 5.0),
-    dpi=100,
-    show_trials=True,
-    by=None,
-    color_by=None,
-    front=True,
-):
+    x: str = "hausdorff",
+    y: str = "ratio",
+    caption: str = "",
+    title: str = "Smoothness vs. closeness",
+    confidence: float = 0.95,
+    size: tuple[float, float] = (8.0, 5.0),
+    dpi: int = 100,
+    show_trials: bool = True,
+    by: Callable[[dict[str, Any]], str] | None = None,
+    color_by: Callable[[dict[str, Any]], str] | None = None,
+    front: bool = True,
+) -> Path:
     """K'/K0 against the Hausdorff distance to the initial curve, one point per method configuration.
 
     Parameters
@@ -349,7 +356,7 @@ def plot_pareto(
     from .tables import _mean_ci
 
     confidence = float(confidence)
-    groups = {}
+    groups: dict[Any, Any] = {}
     for row in rows:
         st = row.get("status")
         if st not in (None, "", "ok"):
@@ -404,7 +411,7 @@ def plot_pareto(
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     # drop the parameters all configurations of a method share (they are in the caption), keep what varies
-    by_method = {}
+    by_method: dict[Any, Any] = {}
     for cfg, text in zip(sorted(groups), texts, strict=True):
         by_method.setdefault(groups[cfg][0][2], []).append(text)
     common = {m: set.intersection(*(set(t.split(",")) for t in ts)) if len(ts) > 1 else set()
@@ -430,8 +437,14 @@ _T1_PANELS = (
 
 
 def plot_table1(
-    table, path, *, caption="", title="Table 1: ours (95 % CI) vs. the paper", size=(8.0, 8.0), dpi=100
-):
+    table: Table,
+    path: str | PathLike[str],
+    *,
+    caption: str = "",
+    title: str = "Table 1: ours (95 % CI) vs. the paper",
+    size: tuple[float, float] = (8.0, 8.0),
+    dpi: int = 100,
+) -> Path:
     """Our Table 1 estimates with interval error bars beside the paper's values, one panel per column.
 
     Parameters

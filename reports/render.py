@@ -16,10 +16,16 @@ import html
 import math
 import os
 import re
+from collections.abc import Sequence
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from meshlines.mesh import Mesh
 
 __all__ = ["render_curves", "gallery", "GalleryResult"]
 
@@ -276,20 +282,20 @@ def _shot(p, out, transparent=False):
 
 
 def render_curves(
-    mesh,
-    curves,
-    path,
+    mesh: Mesh | tuple[ArrayLike, ArrayLike],
+    curves: dict[str, Any] | Sequence[Any],
+    path: str | os.PathLike[str],
     *,
-    colors=None,
-    camera=None,
-    window_size=(800, 600),
-    lift=0.2,
-    radius=None,
-    caption="",
-    show_edges=False,
-    anti_aliasing=None,
-    transparent=False,
-):
+    colors: dict[str, Any] | Sequence[Any] | None = None,
+    camera: list[Any] | dict[str, Any] | str | None = None,
+    window_size: tuple[int, int] = (800, 600),
+    lift: float = 0.2,
+    radius: float | None = None,
+    caption: str = "",
+    show_edges: bool = False,
+    anti_aliasing: str | None = None,
+    transparent: bool = False,
+) -> Path:
     """Render curves on a mesh off-screen and write a PNG.
 
     Parameters
@@ -427,23 +433,23 @@ def _legend(fig, entries, y, fontsize=7):
 
 
 def gallery(
-    mesh,
-    results_grid,
-    path,
+    mesh: Mesh | tuple[ArrayLike, ArrayLike],
+    results_grid: dict[Any, Any],
+    path: str | os.PathLike[str],
     *,
-    caption="",
-    cell_size=(400, 300),
-    camera=None,
-    lift=0.2,
-    radius=None,
-    title="Gallery over t × n",
-    tau=None,
-    dpi=None,
-    transparent=False,
-    formats=("png",),
-    rings=2,
-    export=True,
-):
+    caption: str = "",
+    cell_size: tuple[int, int] = (400, 300),
+    camera: Any = None,
+    lift: float = 0.2,
+    radius: float | None = None,
+    title: str = "Gallery over t × n",
+    tau: float | None = None,
+    dpi: int | None = None,
+    transparent: bool = False,
+    formats: Sequence[str] = ("png",),
+    rings: int = 2,
+    export: bool = True,
+) -> GalleryResult:
     """Render a grid of results over n (rows) × t (columns): one PNG per cell, a grid image and an HTML page.
 
     Parameters

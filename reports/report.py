@@ -7,11 +7,19 @@ import html
 import json
 import math
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from ._rows import dataset_of, get_field, is_ok, load, method_name, method_of, provenance, to_float
 from .paper_kinds import PAPER_KINDS, detect_kind
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from meshlines.mesh import Mesh
+
+    from .figures import FigureOptions
 
 __all__ = ["write_report", "ReportResult"]
 
@@ -274,23 +282,23 @@ _TOP_TABLES = ("table1_score",)
 
 
 def write_report(
-    rows,
-    meta,
-    out_dir,
+    rows: list[dict[str, Any]] | tuple[list[dict[str, Any]], dict[str, Any]] | str | os.PathLike[str],
+    meta: dict[str, Any] | None,
+    out_dir: str | os.PathLike[str],
     *,
-    kind="table1",
-    mesh_for_render=None,
-    curves_for_render=None,
-    histories=None,
-    title=None,
-    method="lawonn2014",
-    fields=None,
-    confidence=0.95,
-    embed_images=True,
-    replay_limit=12,
-    figure_options=None,
-    progress=None,
-):
+    kind: str = "table1",
+    mesh_for_render: Mesh | tuple[ArrayLike, ArrayLike] | str | None = None,
+    curves_for_render: dict[str, Any] | None = None,
+    histories: dict[str, Any] | None = None,
+    title: str | None = None,
+    method: str = "lawonn2014",
+    fields: dict[str, Any] | None = None,
+    confidence: float = 0.95,
+    embed_images: bool = True,
+    replay_limit: int = 12,
+    figure_options: FigureOptions | dict[str, Any] | None = None,
+    progress: Callable[[str], object] | None = None,
+) -> ReportResult:
     """Write a report folder for a study's results.
 
     Parameters

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from os import PathLike
 
 __all__ = ["Table"]
 
@@ -46,11 +50,11 @@ class Table:
     """
 
     rows: list
-    columns: list = None
+    columns: list = None  # type: ignore[assignment]  # None: the rows' keys, set by __post_init__
     title: str = ""
     caption: str = ""
     labels: dict = field(default_factory=dict)
-    display: list = None
+    display: list | None = None
     notes: list = field(default_factory=list)
 
     def __post_init__(self):
@@ -75,7 +79,7 @@ class Table:
         return self.rows[i]
 
     @classmethod
-    def from_csv(cls, source):
+    def from_csv(cls, source: str | PathLike[str]) -> Table:
         """Read a table written by :func:`~meshlines.reports.to_csv` (a path, or the CSV text itself).
 
         Cells are parsed back to int, float (``nan`` included), bool (``true``/``false``), ``None`` (empty)
@@ -100,7 +104,7 @@ class Table:
                 return cls(
                     rows, columns=columns, title=doc.get("dc:title") or "",
                     caption=doc.get("dc:description") or "", notes=list(doc.get("notes") or []),
-                    **({"labels": labels} if labels else {}),
+                    labels=labels,
                 )  # fmt: skip
         meta = {"title": "", "caption": ""}
         notes = []
@@ -112,17 +116,17 @@ class Table:
                 notes.append(text.strip() if sep and tag.strip() == "note" else line)
         return cls(rows, columns=columns, title=meta["title"], caption=meta["caption"], notes=notes)
 
-    def column(self, name):
+    def column(self, name: str) -> list[Any]:
         """The values of column ``name`` (``None`` where a row lacks it)."""
         if name not in self.columns:
             raise KeyError(f"column: {name!r} is not a column; columns are {self.columns}")
         return [r.get(name) for r in self.rows]
 
-    def label(self, name):
+    def label(self, name: str) -> str:
         """Printed header of raw column ``name``."""
         return self.labels.get(name, name)
 
-    def is_empty(self):
+    def is_empty(self) -> bool:
         """True when there are no rows or no finite number anywhere."""
         for r in self.rows:
             for v in r.values():

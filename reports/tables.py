@@ -10,6 +10,8 @@ one-function-per-file, so that both use literally the same interval code):
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -212,7 +214,15 @@ def integer_digits(recs, metric, default, values=None):
     return default
 
 
-def aggregate(rows, by, metrics, *, confidence=0.95, fields=None, status="ok"):
+def aggregate(
+    rows: Iterable[dict[str, Any]],
+    by: Sequence[str],
+    metrics: Sequence[str],
+    *,
+    confidence: float = 0.95,
+    fields: dict[str, Any] | None = None,
+    status: str | None = "ok",
+) -> Table:
     """Group result rows and summarise each metric by mean, sd, n and a t confidence interval.
 
     Parameters
@@ -262,8 +272,8 @@ def aggregate(rows, by, metrics, *, confidence=0.95, fields=None, status="ok"):
     if not metrics:
         raise ValueError("metrics: give at least one metric name")
     fields = dict(fields or {})
-    groups = {}
-    firsts = {}
+    groups: dict[Any, list[dict[str, Any]]] = {}
+    firsts: dict[Any, list[Any]] = {}
     for row in rows:
         if status is not None and not is_ok(row, ok=(status,) if isinstance(status, str) else tuple(status)):
             continue
@@ -285,7 +295,7 @@ def aggregate(rows, by, metrics, *, confidence=0.95, fields=None, status="ok"):
             rec.update({f"{m}_mean": mean, f"{m}_sd": sd, f"{m}_n": n, f"{m}_ci_low": lo, f"{m}_ci_high": hi})
         out.append(rec)
     columns = by + [f"{m}_{s}" for m in metrics for s in ("mean", "sd", "n", "ci_low", "ci_high")]
-    display = [{"label": b, "key": b} for b in by]
+    display: list[dict[str, Any]] = [{"label": b, "key": b} for b in by]
     for m in metrics:
         display.append(
             {
@@ -320,7 +330,15 @@ def aggregate(rows, by, metrics, *, confidence=0.95, fields=None, status="ok"):
 # Table 1
 
 
-def table1_comparison(rows, *, method="lawonn2014", fields=None, confidence=0.95, rounding=0.005, paper=None):
+def table1_comparison(
+    rows: Iterable[dict[str, Any]],
+    *,
+    method: str | None = "lawonn2014",
+    fields: dict[str, Any] | None = None,
+    confidence: float = 0.95,
+    rounding: float = 0.005,
+    paper: Table | None = None,
+) -> Table:
     """Our Table 1 from result rows, next to the published numbers, with a flag where they disagree.
 
     Parameters
@@ -402,7 +420,9 @@ def table1_comparison(rows, *, method="lawonn2014", fields=None, confidence=0.95
         spec.update(fields)
     paper = paper_table1() if paper is None else paper
 
-    groups, failed, skipped, other = {}, {}, 0, 0
+    groups: dict[Any, Any] = {}
+    failed: dict[Any, Any] = {}
+    skipped = other = 0
     for row in rows:
         if method is not None and method_name(row) not in ("", method):
             other += 1
@@ -484,7 +504,7 @@ def table1_comparison(rows, *, method="lawonn2014", fields=None, confidence=0.95
             f"{name}_paper",
             f"{name}_outside",
         ]
-    display = [
+    display: list[dict[str, Any]] = [
         {"label": _T1_KEY_LABELS[k][0], "latex": _T1_KEY_LABELS[k][1], "key": k}
         for k in ("row", *TABLE1_KEYS, "n")
     ]

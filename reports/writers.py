@@ -20,6 +20,12 @@ import math
 import numbers
 import re
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from os import PathLike
+
+    from .table import Table
 
 __all__ = ["to_markdown", "to_csv", "to_latex", "to_html", "csv_metadata_path"]
 
@@ -140,7 +146,7 @@ def _md_no_html(text):
     return _md_neutral_links(_MD_TAG_START.sub("&lt;", str(text)))
 
 
-def to_markdown(table, path=None):
+def to_markdown(table: Table, path: str | PathLike[str] | None = None) -> str:
     """The table as a GitHub-flavoured Markdown pipe table, with title, caption and notes.
 
     Parameters
@@ -208,7 +214,9 @@ def csv_metadata_path(path):
     return path.with_name(path.name + "-metadata.json")
 
 
-def to_csv(table, path=None, *, comments=False, sidecar=True):
+def to_csv(
+    table: Table, path: str | PathLike[str] | None = None, *, comments: bool = False, sidecar: bool = True
+) -> str:
     """The raw columns as plain CSV at full precision; the title, caption and notes go to a JSON sidecar.
 
     The file has one header line and one line per row, so ``pandas.read_csv(path)``, spreadsheets and
@@ -320,7 +328,7 @@ def _latex_text(s):
     return "".join(out)
 
 
-def to_latex(table, path=None, *, label=None):
+def to_latex(table: Table, path: str | PathLike[str] | None = None, *, label: str | None = None) -> str:
     """The table as a LaTeX ``table`` float with a ``tabular`` (plain ``\\hline`` rules, no packages).
 
     Parameters
@@ -369,7 +377,13 @@ def to_latex(table, path=None, *, label=None):
 
 
 # ------------------------------------------------------------------------------------------------------------
-def to_html(table, path=None, *, full_page=False, table_id=None):
+def to_html(
+    table: Table,
+    path: str | PathLike[str] | None = None,
+    *,
+    full_page: bool = False,
+    table_id: str | None = None,
+) -> str:
     """The table as an HTML ``<table>`` with a ``<caption>`` (title and provenance) and notes.
 
     Parameters
