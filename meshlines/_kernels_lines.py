@@ -14,7 +14,17 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["signed_crossings", "unsigned_crossings", "crossing_segments"]
+__all__ = [
+    "signed_crossings",
+    "unsigned_crossings",
+    "crossing_segments",
+    "segment_positions",
+    "nondegenerate",
+    "node_codes",
+    "chain_ids",
+    "segment_checks",
+    "vertex_segments",
+]
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 _SNAP = 1e-12  # as meshlines.lines._SNAP
@@ -142,3 +152,150 @@ def crossing_segments(F, cross, lam, ok):
                     bary[s, 1, cc] = 1.0 / 3.0
                 s += 1
     return rows, bary
+
+
+@njit(**_JIT)
+def segment_positions(V, verts, bary):
+    """End point positions (k, 2, 3) ``Σ_c bary[s, e, c] V[verts[s, c]]``, summed ``(c0 + c1) + c2`` as
+    ``np.einsum("kpc,kcj->kpj", bary, V[verts])`` does."""
+    k = verts.shape[0]
+    out = np.empty((k, 2, 3))
+    for s in range(k):
+        a, b, c = verts[s, 0], verts[s, 1], verts[s, 2]
+        for e in range(2):
+            w0, w1, w2 = bary[s, e, 0], bary[s, e, 1], bary[s, e, 2]
+            for j in range(3):
+                out[s, e, j] = (w0 * V[a, j] + w1 * V[b, j]) + w2 * V[c, j]
+    return out
+
+
+@njit(**_JIT)
+def nondegenerate(bary):
+    """(k,) bool: segments whose end points are different surface points (``lines._drop_degenerate``): not
+    the same barycentric coordinates, and not both on the same single vertex."""
+    k = bary.shape[0]
+    keep = np.ones(k, dtype=np.bool_)
+    for s in range(k):
+        same = True
+        n0 = 0
+        n1 = 0
+        nzsame = True
+        for c in range(3):
+            a, b = bary[s, 0, c], bary[s, 1, c]
+            if a != b:
+                same = False
+            if a > 0:
+                n0 += 1
+            if b > 0:
+                n1 += 1
+            if (a > 0) != (b > 0):
+                nzsame = False
+        if same or (n0 == 1 and n1 == 1 and nzsame):
+            keep[s] = False
+    return keep
+
+
+@njit(**_JIT)
+def node_codes(verts, bary, types, n, n_types):
+    """(k, 2) int64 code of each end point for ``LineSet.node_keys``: ``((kind n + id1) n + id2) n_types +
+    type`` for a vertex (kind 0, ``id1`` the vertex, ``id2 = 0``) or an edge point (kind 1, ``id1 < id2`` its
+    edge), increasing in the lexicographic order of the rows ``node_keys`` ranks; ``−1`` for a point inside
+    the face (ranked separately). The caller checks that ``2 n² n_types`` fits in an int64."""
+    k = verts.shape[0]
+    out = np.empty((k, 2), dtype=np.int64)
+    for s in range(k):
+        for e in range(2):
+            cnt = 0
+            lo = -1
+            hi = -1
+            for c in range(3):
+                if bary[s, e, c] > 0:
+                    cnt += 1
+                    v = verts[s, c]
+                    if lo < 0 or v < lo:
+                        lo = v
+                    if v > hi:
+                        hi = v
+            if cnt == 3:
+                out[s, e] = -1
+            elif cnt == 2:
+                out[s, e] = ((n + lo) * n + hi) * n_types + types[s]
+            else:
+                out[s, e] = (lo * n) * n_types + types[s]
+    return out
+
+
+@njit(**_JIT)
+def chain_ids(nodes, n_nodes):
+    """Connected components of the graph with the segments ``nodes`` (k, 2) as edges, numbered in the order
+    of their first segment (as ``LineSet._chain`` numbers them): segment ids (k,) and their count."""
+    parent = np.arange(n_nodes)
+    for s in range(nodes.shape[0]):
+        a, b = nodes[s, 0], nodes[s, 1]
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        if a != b:
+            if a < b:
+                parent[b] = a
+            else:
+                parent[a] = b
+    label = np.full(n_nodes, -1, dtype=np.int64)
+    ids = np.empty(nodes.shape[0], dtype=np.int64)
+    count = 0
+    for s in range(nodes.shape[0]):
+        a = nodes[s, 0]
+        while parent[a] != a:
+            a = parent[a]
+        if label[a] < 0:
+            label[a] = count
+            count += 1
+        ids[s] = label[a]
+    return ids, count
+
+
+@njit(**_JIT)
+def segment_checks(bary, positions, strength):
+    """The ``LineSet`` constructor's checks in one pass: whether ``bary``, ``positions``, ``strength`` are all
+    finite, the smallest barycentric coordinate and the largest ``|Σ bary − 1|`` (summed as numpy's
+    ``sum(axis=2)``, left to right)."""
+    finite = True
+    bmin = np.inf
+    dev = 0.0
+    for s in range(bary.shape[0]):
+        for e in range(2):
+            t = 0.0
+            for c in range(3):
+                b = bary[s, e, c]
+                p = positions[s, e, c]
+                if not (math.isfinite(b) and math.isfinite(p)):
+                    finite = False
+                if b < bmin:
+                    bmin = b
+                t += b
+            d = abs(t - 1.0)
+            if d > dev or not (d == d):
+                dev = d if d == d else np.inf
+            if not math.isfinite(strength[s, e]):
+                finite = False
+    return finite, bmin, dev
+
+
+@njit(**_JIT)
+def vertex_segments(bary):
+    """(k,) bool: segments whose two end points are both mesh vertices (one non-zero weight each)."""
+    k = bary.shape[0]
+    out = np.empty(k, dtype=np.bool_)
+    for s in range(k):
+        n0 = 0
+        n1 = 0
+        for c in range(3):
+            if bary[s, 0, c] > 0:
+                n0 += 1
+            if bary[s, 1, c] > 0:
+                n1 += 1
+        out[s] = n0 == 1 and n1 == 1
+    return out

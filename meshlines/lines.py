@@ -420,10 +420,20 @@ class LineSet:
             raise LineSetError(
                 f"types: indices must lie in [0, {len(type_names)}), got [{types.min()}, {types.max()}]"
             )
-        for name, arr in (("bary", bary), ("positions", positions), ("strength", strength)):
-            if not np.all(np.isfinite(arr)):
-                raise LineSetError(f"{name}: contains NaN or inf")
-        if k and (bary.min() < 0 or np.abs(bary.sum(axis=2) - 1.0).max() > 1e-9):
+        K = _compiled() if k else None
+        if K is not None:  # the same checks in one compiled pass
+            finite, bmin, dev = K.segment_checks(
+                _kernel_arg(bary), _kernel_arg(positions), _kernel_arg(strength)
+            )
+        if K is None or not finite:
+            for name, arr in (("bary", bary), ("positions", positions), ("strength", strength)):
+                if not np.all(np.isfinite(arr)):
+                    raise LineSetError(f"{name}: contains NaN or inf")
+        if K is None:
+            bad_bary = k and (bary.min() < 0 or np.abs(bary.sum(axis=2) - 1.0).max() > 1e-9)
+        else:
+            bad_bary = bmin < 0 or dev > 1e-9
+        if bad_bary:
             raise LineSetError("bary: barycentric coordinates must be non-negative and sum to 1")
         self.faces = _ro(faces)
         self.verts = _ro(verts)
@@ -461,7 +471,15 @@ class LineSet:
             raise LineSetError(f"faces: ids must lie in [0, {mesh.n_faces})")
         bary = np.asarray(bary, dtype=np.float64).reshape(k, 2, 3)
         verts = mesh.F[faces]
-        positions = np.einsum("kpc,kcj->kpj", bary, mesh.V[verts]) if k else np.zeros((0, 2, 3))
+        K = _compiled()
+        if not k:
+            positions = np.zeros((0, 2, 3))
+        elif (
+            K is not None
+        ):  # the same sums as the einsum, (b0 p0 + b1 p1) + b2 p2, without the (k, 3, 3) gather
+            positions = K.segment_positions(_kernel_arg(mesh.V), _kernel_arg(verts), _kernel_arg(bary))
+        else:
+            positions = np.einsum("kpc,kcj->kpj", bary, mesh.V[verts])
         strength = np.ones((k, 2)) if strength is None else np.broadcast_to(strength, (k, 2))
         types = np.zeros(k, dtype=np.int64) if types is None else np.broadcast_to(types, (k,))
         return cls(
@@ -538,21 +556,47 @@ class LineSet:
     def total_length(self) -> float:
         return float(self.segment_lengths.sum())
 
+    @classmethod
+    def _checked(cls, faces, verts, bary, positions, strength, types, type_names, n_vertices, n_faces, meta):
+        """A set from arrays that already passed the constructor's checks (rows of a valid set, or the
+        compiled extraction's output): the same object as the constructor builds, without re-checking."""
+        ls = cls.__new__(cls)
+        ls.faces = _ro(faces)
+        ls.verts = _ro(verts)
+        ls.bary = _ro(bary)
+        ls.positions = _ro(positions)
+        ls.strength = _ro(strength)
+        ls.types = _ro(types)
+        ls.type_names = tuple(type_names)
+        ls.n_vertices = int(n_vertices)
+        ls.n_faces = int(n_faces)
+        ls.meta = dict(meta or {})
+        ls._chains = None
+        return ls
+
     def subset(self, keep: Any) -> LineSet:
         """A new set with the segments selected by a boolean mask or index array (same type labels)."""
         keep = np.asarray(keep)
-        idx = np.flatnonzero(keep) if keep.dtype == bool else keep.astype(np.int64)
-        return LineSet(
-            faces=self.faces[idx],
-            verts=self.verts[idx],
-            bary=self.bary[idx],
-            positions=self.positions[idx],
-            strength=self.strength[idx],
-            types=self.types[idx],
-            type_names=self.type_names,
-            n_vertices=self.n_vertices,
-            n_faces=self.n_faces,
-            meta=self.meta,
+        if keep.dtype == bool:
+            if keep.shape != self.faces.shape:
+                raise ValueError(f"keep: a boolean mask must have shape ({len(self)},), got {keep.shape}")
+            idx = np.flatnonzero(keep)
+        else:
+            idx = keep.astype(np.int64).reshape(-1)
+            if idx.size and (idx.min() < -len(self) or idx.max() >= len(self)):
+                raise IndexError(f"keep: segment ids must lie in [-{len(self)}, {len(self)})")
+        # rows of a valid set are valid: no need to check them again
+        return LineSet._checked(
+            self.faces[idx],
+            self.verts[idx],
+            self.bary[idx],
+            self.positions[idx],
+            self.strength[idx],
+            self.types[idx],
+            self.type_names,
+            self.n_vertices,
+            self.n_faces,
+            self.meta,
         )
 
     def select(self, label: str | Sequence[str]) -> LineSet:
@@ -630,6 +674,10 @@ class LineSet:
         k = len(self)
         if not k:
             return np.zeros((0, 2), dtype=np.int64)
+        K = _compiled()
+        nt = max(len(self.type_names), 1)
+        if K is not None and 2 * float(self.n_vertices) ** 2 * nt < 2.0**62:
+            return self._node_keys_compiled(K, nt)
         nz = self.bary > 0  # (k, 2, 3)
         cnt = nz.sum(axis=2)
         vs = np.broadcast_to(self.verts[:, None, :], nz.shape)
@@ -656,12 +704,55 @@ class LineSet:
         inv[order] = np.cumsum(new) - 1
         return inv.reshape(k, 2)
 
+    def _node_keys_compiled(self, K, nt):
+        """:meth:`node_keys` from one integer code per vertex or edge end point (compiled), ranked by one
+        sort; the rows of points inside faces follow them, ranked by a lexsort as in the numpy code."""
+        k = len(self)
+        codes = K.node_codes(_kernel_arg(self.verts), _kernel_arg(self.bary), _kernel_arg(self.types),
+                             self.n_vertices, nt).reshape(-1)  # fmt: skip
+        inner = codes < 0
+        out = np.empty(2 * k, dtype=np.int64)
+        if not inner.any():
+            _, inv = np.unique(codes, return_inverse=True)
+            return inv.reshape(k, 2)
+        outer = ~inner
+        u, inv = np.unique(codes[outer], return_inverse=True)
+        out[outer] = inv
+        s_idx, e_idx = np.divmod(np.flatnonzero(inner), 2)
+        R = np.stack(
+            [self.faces[s_idx], self.bary[s_idx, e_idx, 0], self.bary[s_idx, e_idx, 1], self.types[s_idx]],
+            axis=1,
+        ).astype(np.float64)
+        order = np.lexsort(R.T[::-1])
+        S = R[order]
+        new = np.empty(len(S), dtype=bool)
+        new[0] = True
+        np.any(S[1:] != S[:-1], axis=1, out=new[1:])
+        rank = np.empty(len(S), dtype=np.int64)
+        rank[order] = np.cumsum(new) - 1
+        out[inner] = u.size + rank
+        return out.reshape(k, 2)
+
     def _chain(self):
         if self._chains is not None:
             return self._chains
         k = len(self)
         if not k:
             self._chains = (np.zeros(0, dtype=np.int64), 0, np.zeros((0, 2), dtype=np.int64))
+            return self._chains
+        K = _compiled()
+        if K is not None:
+            # node_keys are dense ranks (np.unique of them is the identity), the components are numbered by
+            # their first segment: the numpy route below, without the sparse matrix
+            nodes = self.node_keys()
+            n_uniq = int(nodes.max()) + 1
+            self_loop = nodes[:, 0] == nodes[:, 1]
+            deg = np.bincount(nodes[~self_loop].ravel(), minlength=n_uniq)
+            split = (deg[nodes] != 2) | self_loop[:, None]
+            nodes = nodes.copy()
+            nodes[split] = n_uniq + np.arange(int(split.sum()))
+            ids, count = K.chain_ids(nodes, n_uniq + int(split.sum()))
+            self._chains = (ids, int(count), nodes)
             return self._chains
         keys = self.node_keys()
         uniq, inv = np.unique(keys.ravel(), return_inverse=True)
@@ -1090,6 +1181,10 @@ def _drop_degenerate(faces, bary):
     """Drop segments whose end points are the same surface point (e.g. both crossings at one vertex)."""
     if not faces.size:
         return faces, bary
+    K = _compiled()
+    if K is not None:
+        keep = K.nondegenerate(_kernel_arg(bary))
+        return faces[keep], bary[keep]
     same = np.all(bary[:, 0] == bary[:, 1], axis=1)
     nz0, nz1 = bary[:, 0] > 0, bary[:, 1] > 0
     # two end points on the same single vertex
@@ -1184,7 +1279,11 @@ def _dedupe_edge_segments(ls):
     """
     if not len(ls):
         return ls
-    on_edge = ((ls.bary > 0).sum(axis=2) == 1).all(axis=1)  # both ends are vertices
+    K = _compiled()
+    if K is not None:
+        on_edge = K.vertex_segments(_kernel_arg(ls.bary))
+    else:
+        on_edge = ((ls.bary > 0).sum(axis=2) == 1).all(axis=1)  # both ends are vertices
     if not np.any(on_edge):
         return ls
     idx = np.flatnonzero(on_edge)

@@ -313,9 +313,39 @@ def _cross(a, b):
     )
 
 
+def _kern_maximum_test(V, Nf, faces, verts, pos, tvec, out):
+    """:func:`_maximum_test` per segment, with the inner products summed as numpy's ``einsum`` sums them
+    (``(p0 + p2) + p1``)."""
+    for s in range(faces.shape[0]):
+        f = faces[s]
+        ax, ay, az = pos[s, 0, 0], pos[s, 0, 1], pos[s, 0, 2]
+        dx, dy, dz = pos[s, 1, 0] - ax, pos[s, 1, 1] - ay, pos[s, 1, 2] - az
+        nx, ny, nz = Nf[f, 0], Nf[f, 1], Nf[f, 2]
+        px, py, pz = ny * dz - nz * dy, nz * dx - nx * dz, nx * dy - ny * dx
+        tol = 1e-9 * ((dx * dx + dz * dz) + dy * dy)
+        ok = True
+        for k in range(3):
+            v = verts[s, k]
+            sx, sy, sz = V[v, 0] - ax, V[v, 1] - ay, V[v, 2] - az
+            side = (sx * px + sz * pz) + sy * py
+            tp = (tvec[v, 0] * px + tvec[v, 2] * pz) + tvec[v, 1] * py
+            if not (side * tp < 0 or abs(side) <= tol):
+                ok = False
+        out[s] = ok
+
+
 def _maximum_test(V, Nf, ls, tvec):
     """(k,) bool: segments across which ``t = D_{t1} q1 · P⁻¹ t1`` at every vertex of the face off the
-    segment's line points towards the line (``q1`` increases towards it from both sides, spec §4.5)."""
+    segment's line points towards the line (``q1`` increases towards it from both sides, spec §4.5).
+
+    Compiled (:func:`_kern_maximum_test`) unless ``DiffGeo._kernels`` is off (the numpy reference below)."""
+    if DiffGeo._kernels:
+        out = np.empty(len(ls), dtype=bool)
+        _jit(_kern_maximum_test)(
+            np.ascontiguousarray(V), np.ascontiguousarray(Nf), ls.faces, ls.verts, ls.positions,
+            np.ascontiguousarray(tvec), out,
+        )  # fmt: skip
+        return out
     f = ls.faces
     Pa, Pb = ls.positions[:, 0], ls.positions[:, 1]
     perp = _cross(Nf[f], Pb - Pa)

@@ -1,0 +1,150 @@
+"""The compiled paths of the line extraction and of the LineSet bookkeeping (end point positions, degenerate
+segments, constructor checks, node keys, chaining, the apparent-ridge maximum test) against the numpy
+reference that ``DiffGeo._kernels = False`` selects: the same segments, bit for bit where the reference's
+operation order is reproduced."""
+
+from contextlib import contextmanager
+
+import numpy as np
+import pytest
+
+import meshlines.datasets_gen as dg
+from meshlines import Mesh
+from meshlines.diffgeo import DiffGeo
+from meshlines.lines import LineSet, LineSetError, zero_crossings, zero_crossings_unsigned
+from meshlines.methods.lines_apparent import apparent_ridges
+from meshlines.methods.lines_contours import contours
+from meshlines.methods.lines_suggestive import suggestive_contours
+
+
+@contextmanager
+def reference():
+    saved = DiffGeo._kernels
+    DiffGeo._kernels = False
+    try:
+        yield
+    finally:
+        DiffGeo._kernels = saved
+
+
+def _fresh(mesh):
+    """The same mesh without any cached differential geometry or per-method solver."""
+    return Mesh(mesh.V, mesh.F)
+
+
+@pytest.fixture(scope="module")
+def bumpy_torus():
+    s = dg.torus(2.0, 0.7, n_major=48, n_minor=24)
+    V = s.V.copy()
+    rng = np.random.default_rng(5)
+    V += 0.01 * rng.standard_normal(V.shape)  # irregular: three-crossing faces, gates with inner points
+    return Mesh(V, s.F)
+
+
+def _field_sets(mesh):
+    """Line sets that exercise vertex, edge and face-interior end points, junctions and several labels."""
+    V = mesh.V
+    f = np.sin(2.0 * V[:, 0]) + np.cos(3.0 * V[:, 1]) * V[:, 2]
+    f[::17] = 0.0  # exact zeros: crossings on vertices, degenerate segments
+    g = V[:, 2] - 0.1
+    rng = np.random.default_rng(0)
+    D = rng.standard_normal((mesh.n_vertices, 3))  # random unsigned directions: three-crossing faces
+    e = np.cos(V[:, 0] * 2.0 + V[:, 1])
+    a = zero_crossings(mesh, f, strength=np.abs(V[:, 0]) + 1.0, label="a")
+    b = zero_crossings(mesh, f, gate=(g, V[:, 0] + 0.2), label="b")  # gate cuts: points inside faces
+    c = zero_crossings_unsigned(mesh, e, D, strength=np.abs(e), label="c")
+    return [a, b, c, LineSet.concatenate([a, b, c])]
+
+
+def _same(x, y, *, strength_rtol=0.0):
+    assert np.array_equal(x.faces, y.faces)
+    assert np.array_equal(x.bary, y.bary)
+    assert np.array_equal(x.positions, y.positions)
+    assert np.array_equal(x.types, y.types)
+    np.testing.assert_allclose(x.strength, y.strength, rtol=strength_rtol, atol=0.0)
+
+
+def test_extraction_and_chaining_match_the_numpy_reference(bumpy_torus):
+    fast = _field_sets(bumpy_torus)
+    with reference():
+        ref = _field_sets(bumpy_torus)
+    inner = 0
+    for x, y in zip(fast, ref):
+        _same(x, y, strength_rtol=1e-15)  # the strength einsum may pair its three products differently
+        assert np.array_equal(x.node_keys(), y.node_keys())
+        assert x.n_polylines == y.n_polylines
+        assert np.array_equal(x.polyline_ids, y.polyline_ids)
+        assert np.array_equal(x._chain()[2], y._chain()[2])
+        for p, q in zip(x.polylines(), y.polylines()):
+            assert np.array_equal(p.segments, q.segments) and np.array_equal(p.positions, q.positions)
+        np.testing.assert_array_equal(x.filter_integral(0.05).faces, y.filter_integral(0.05).faces)
+        inner += int(((x.bary > 0).sum(axis=2) == 3).sum())
+    assert inner > 0  # face-interior end points were exercised
+
+
+def test_node_keys_are_dense_lexicographic_ranks(bumpy_torus):
+    """Independent check of the compiled keys: equal keys iff the same surface point and label."""
+    ls = _field_sets(bumpy_torus)[-1]
+    keys = ls.node_keys()
+    assert keys.min() == 0 and set(np.unique(keys)) == set(range(int(keys.max()) + 1))
+    ident = {}
+    for s in range(len(ls)):
+        for end in range(2):
+            w = ls.bary[s, end]
+            nz = w > 0
+            if nz.sum() == 3:
+                pid = ("face", int(ls.faces[s]), float(w[0]), float(w[1]))
+            else:
+                pid = ("mesh", tuple(sorted(int(v) for v in ls.verts[s][nz])))
+            ident.setdefault((pid, int(ls.types[s])), set()).add(int(keys[s, end]))
+    assert all(len(v) == 1 for v in ident.values())
+    assert len({next(iter(v)) for v in ident.values()}) == len(ident)
+
+
+def test_view_dependent_methods_match_the_numpy_reference(bumpy_torus):
+    cam = (6.0, 2.0, 5.0)
+    fns = (
+        lambda m: apparent_ridges(m, camera=cam),
+        lambda m: apparent_ridges(m, view=(0.2, 0.1, 1.0), preset="rtsc"),
+        lambda m: contours(m, camera=cam),
+        lambda m: suggestive_contours(m, camera=cam),
+    )
+    for fn in fns:
+        fast = fn(_fresh(bumpy_torus))
+        with reference():
+            ref = fn(_fresh(bumpy_torus))
+        assert len(fast) > 0
+        assert np.array_equal(fast.faces, ref.faces)
+        assert np.abs(fast.positions - ref.positions).max() <= 1e-12
+        assert np.array_equal(fast.polyline_ids, ref.polyline_ids)
+
+
+def test_constructor_checks_hold_on_the_compiled_path(bumpy_torus):
+    ls = _field_sets(bumpy_torus)[0]
+    kw = dict(
+        faces=ls.faces,
+        verts=ls.verts,
+        strength=ls.strength,
+        types=ls.types,
+        type_names=ls.type_names,
+        n_vertices=ls.n_vertices,
+        n_faces=ls.n_faces,
+    )
+    P = ls.positions.copy()
+    P[3, 1, 2] = np.nan
+    with pytest.raises(LineSetError, match="positions: contains NaN"):
+        LineSet(bary=ls.bary, positions=P, **kw)
+    B = ls.bary.copy()
+    B[2, 0] = [0.7, 0.7, -0.4]
+    with pytest.raises(LineSetError, match="non-negative and sum to 1"):
+        LineSet(bary=B, positions=ls.positions, **kw)
+    B = ls.bary.copy()
+    B[2, 0] = [0.5, 0.5, 0.1]
+    with pytest.raises(LineSetError, match="non-negative and sum to 1"):
+        LineSet(bary=B, positions=ls.positions, **kw)
+    with pytest.raises(ValueError, match="keep: a boolean mask must have shape"):
+        ls.subset(np.ones(len(ls) + 1, dtype=bool))
+    with pytest.raises(IndexError, match="keep: segment ids"):
+        ls.subset([len(ls)])
+    sub = ls.subset(np.arange(len(ls)) % 3 == 0)
+    assert not sub.positions.flags.writeable and len(sub) == (len(ls) + 2) // 3
