@@ -35,12 +35,21 @@ True
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from os import PathLike
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from meshlines._validation import check_int
 from meshlines.mesh import Mesh, require_manifold
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
+
+    from meshlines.methods.lawonn2014 import SmoothingResult
+    from meshlines.surface_curve import SurfaceCurve
 
 __all__ = ["DrawController", "DrawWindow", "PARAMETER_RANGES"]
 
@@ -97,8 +106,16 @@ class DrawController:
     """
 
     def __init__(
-        self, mesh, *, t=0.1, tau=0.1, iterations=20, rings=2, smooth_options=None, auto_smooth=True
-    ):
+        self,
+        mesh: Mesh,
+        *,
+        t: float = 0.1,
+        tau: float = 0.1,
+        iterations: int = 20,
+        rings: int = 2,
+        smooth_options: dict[str, Any] | None = None,
+        auto_smooth: bool = True,
+    ) -> None:
         from meshlines.methods import CurveSmoother
 
         if not isinstance(mesh, Mesh):
@@ -110,18 +127,18 @@ class DrawController:
         self.smooth_options = dict(smooth_options or {})
         self.auto_smooth = bool(auto_smooth)
         self.solver = CurveSmoother(self.mesh)
-        self.picks = []
+        self.picks: list[int] = []
         self.closed = False
-        self.initial = None
-        self.result = None
-        self.error = None
-        self._legs = {}
-        self._tree = None
-        self._listeners = []
+        self.initial: SurfaceCurve | None = None
+        self.result: SmoothingResult | None = None
+        self.error: str | None = None
+        self._legs: dict[tuple[int, int], Any] = {}
+        self._tree: Any = None
+        self._listeners: list[Callable[[DrawController], object]] = []
 
     # --------------------------------------------------------------------------------------------------------
     # observers
-    def add_listener(self, fn):
+    def add_listener(self, fn: Callable[[DrawController], object]) -> None:
         """Call ``fn(controller)`` after every change (the window refreshes its actors this way)."""
         self._listeners.append(fn)
 
@@ -135,7 +152,7 @@ class DrawController:
 
     # --------------------------------------------------------------------------------------------------------
     # picking
-    def nearest_vertex(self, point):
+    def nearest_vertex(self, point: ArrayLike) -> int:
         """The referenced mesh vertex nearest to a 3-D ``point`` (what a click on the surface selects)."""
         from scipy.spatial import cKDTree
 
@@ -147,7 +164,7 @@ class DrawController:
             self._tree = cKDTree(self.mesh.V[self._ref])
         return int(self._ref[self._tree.query(p)[1]])
 
-    def pick(self, vertex):
+    def pick(self, vertex: int) -> int:
         """Append control vertex ``vertex``; a repeat of the last pick is ignored. Returns the vertex id."""
         v = check_int(vertex, name="vertex", minimum=0)
         if v >= self.mesh.n_vertices or not self.mesh.is_referenced[v]:
@@ -162,11 +179,11 @@ class DrawController:
         self._changed()
         return v
 
-    def pick_point(self, point):
+    def pick_point(self, point: ArrayLike) -> int:
         """Pick the vertex nearest to ``point``; returns its id."""
         return self.pick(self.nearest_vertex(point))
 
-    def undo(self):
+    def undo(self) -> None:
         """Re-open a closed loop, otherwise remove the last pick."""
         if self.closed:
             self.closed = False
@@ -176,7 +193,7 @@ class DrawController:
             return
         self._changed()
 
-    def close_loop(self, closed=True):
+    def close_loop(self, closed: bool = True) -> None:
         """Close (or re-open with ``closed=False``) the loop; closing needs three picks."""
         closed = bool(closed)
         if closed and len(self.picks) < 3:
@@ -185,17 +202,17 @@ class DrawController:
             self.closed = closed
             self._changed()
 
-    def toggle_closed(self):
+    def toggle_closed(self) -> None:
         """Close an open loop (with three picks or more) or re-open a closed one."""
         if self.closed or len(self.picks) >= 3:
             self.close_loop(not self.closed)
 
-    def clear(self):
+    def clear(self) -> None:
         """Remove every pick."""
         self.picks, self.closed = [], False
         self._changed()
 
-    def load(self, curve):
+    def load(self, curve: SurfaceCurve) -> None:
         """Start from an existing initial curve (its vertex points become the picks when it has only those)."""
         from meshlines import SurfaceCurve
 
@@ -246,21 +263,21 @@ class DrawController:
 
     # --------------------------------------------------------------------------------------------------------
     # parameters and smoothing
-    def set_param(self, name, value):
+    def set_param(self, name: str, value: float) -> None:
         """Set ``t``, ``tau``, ``iterations`` or ``rings`` (validated) and re-smooth."""
         v = _check_param(name, value)
         if self.params[name] != v:
             self.params[name] = v
             self._changed(rebuild=False)
 
-    def toggle_straighten(self):
+    def toggle_straighten(self) -> None:
         """Switch ``straighten`` between ``"none"`` and ``"sleeve"`` (t = 0 then jumps to the shortest path,
         see :mod:`meshlines.methods.lawonn2014`) and re-smooth."""
         on = self.smooth_options.get("straighten", "none") == "sleeve"
         self.smooth_options = dict(self.smooth_options, straighten="none" if on else "sleeve")
         self._changed(rebuild=False)
 
-    def smooth(self):
+    def smooth(self) -> SmoothingResult | None:
         """Run the smoothing on the current initial curve; returns the result (or None)."""
         self.result, self.error = None, None
         if self.initial is None or len(self.initial) < 3:
@@ -271,7 +288,7 @@ class DrawController:
             self.error = str(e)
         return self.result
 
-    def region_mask(self):
+    def region_mask(self) -> NDArray[np.bool_]:
         """(n,) bool: vertices inside the allowable region of the current initial curve (union of balls)."""
         from scipy.spatial import cKDTree
 
@@ -288,7 +305,7 @@ class DrawController:
 
     # --------------------------------------------------------------------------------------------------------
     # saving
-    def state(self):
+    def state(self) -> dict[str, Any]:
         """A JSON-ready summary: picks, closed, parameters, and the result's figures."""
         d = {"picks": list(self.picks), "closed": self.closed, "params": dict(self.params)}
         if self.smooth_options:
@@ -307,7 +324,7 @@ class DrawController:
             d["error"] = self.error
         return d
 
-    def save(self, directory, *, stem="curve"):
+    def save(self, directory: str | PathLike[str], *, stem: str = "curve") -> dict[str, Path]:
         """Write ``<stem>_initial.json/.vtk``, ``<stem>_smoothed.json/.vtk`` and ``<stem>_params.json``.
 
         Returns
@@ -360,7 +377,14 @@ class DrawWindow:
         Whether the allowable region is painted on the surface.
     """
 
-    def __init__(self, controller, *, off_screen=False, window_size=(1024, 768), out="draw_out"):
+    def __init__(
+        self,
+        controller: DrawController,
+        *,
+        off_screen: bool = False,
+        window_size: tuple[int, int] = (1024, 768),
+        out: str | PathLike[str] = "draw_out",
+    ) -> None:
         from .render import CURVE_COLORS, _pyvista
 
         if not isinstance(controller, DrawController):
@@ -385,7 +409,7 @@ class DrawWindow:
         self.status = self.plotter.add_text(
             "", position="upper_left", font_size=10, color="black", name="status"
         )
-        self.sliders = {}
+        self.sliders: dict[str, Callable[..., Any]] = {}
         self._add_sliders()
         for key, fn in (
             ("u", controller.undo),
@@ -437,7 +461,7 @@ class DrawWindow:
             )
             y -= 0.11
 
-    def on_pick(self, point, *args):
+    def on_pick(self, point: ArrayLike | None, *args: Any) -> None:
         """The picking callback: add the vertex nearest ``point``."""
         if point is None:
             return
@@ -446,11 +470,11 @@ class DrawWindow:
         except ValueError as e:
             self._message(str(e))
 
-    def toggle_region(self):
+    def toggle_region(self) -> None:
         self.show_region = not self.show_region
         self.refresh()
 
-    def save(self, directory=None):
+    def save(self, directory: str | PathLike[str] | None = None) -> dict[str, Path]:
         """Save the curves, parameters and a screenshot; returns the paths."""
         out = Path(directory) if directory is not None else self.out
         paths = self.controller.save(out)
@@ -459,7 +483,7 @@ class DrawWindow:
         self._message(f"saved to {out}")
         return paths
 
-    def fit_camera(self):
+    def fit_camera(self) -> Any:
         """Point the camera at the current curves and their allowable region (the view that sees most of the
         curves, :func:`meshlines.reports.figures.fit_view`); without curves, the whole mesh from "iso"."""
         from .figures import fit_view, region_points
@@ -481,7 +505,7 @@ class DrawWindow:
         self.plotter.reset_camera_clipping_range()
         return cam
 
-    def screenshot(self, path, *, fit=None):
+    def screenshot(self, path: str | PathLike[str], *, fit: bool | None = None) -> Path:
         """Write the window's image; ``fit`` (default: for off-screen windows) first fits the camera to the
         curves and their allowable region."""
         if fit if fit is not None else self._off_screen:
@@ -502,7 +526,7 @@ class DrawWindow:
         ids = list(range(n)) + ([0] if curve.closed else [])
         return pv.PolyData(P, lines=np.array([len(ids), *ids]))
 
-    def refresh(self):
+    def refresh(self) -> None:
         """Redraw picks, curves, region and status from the controller."""
         ctl = self.controller
         p = self.plotter
@@ -585,7 +609,7 @@ class DrawWindow:
             reset_camera=False,
         )
 
-    def show(self):
+    def show(self) -> None:
         """Open the interactive window (blocks until it is closed)."""
         self.plotter.show()
 

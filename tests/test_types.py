@@ -38,11 +38,7 @@ TYPED = {
     "meshlines.baselines": None,
     "meshlines.camera": None,
     "meshlines.cut": None,
-    # the entry points (the interactive DrawController and DrawWindow are not typed yet)
-    "meshlines.reports": ["Table", "aggregate", "table1_comparison", "paper_table1", "to_markdown", "to_csv",
-                          "to_latex", "to_html", "plot_convergence", "plot_pareto", "plot_table1",
-                          "plot_histories", "plot_category_means", "render_curves", "gallery", "render_panels",
-                          "drawing_svg", "drawing_png", "write_report", "detect_kind"],
+    "meshlines.reports": None,
     "meshlines.methods": ["smooth_curve", "CurveSmoother", "SmoothingResult"],
     "meshlines.studies": ["run_study", "load_results", "to_pandas", "export_csv", "export_parquet",
                           "default_store_path"],
