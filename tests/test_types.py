@@ -17,7 +17,7 @@ TYPED = {
     "meshlines": None,
     "meshlines.mesh": None,
     "meshlines.surface_curve": None,
-    "meshlines.geometry": ["geodesic_curvature", "geodesic_curvatures", "total_geodesic_curvature"],
+    "meshlines.geometry": None,
     "meshlines.initial_curves": ["dijkstra_path", "dijkstra_curve", "find_hairpins", "plane_cut_curve",
                                  "snap_polyline", "curve_on_mesh"],
     "meshlines.io": ["read_mesh", "write_mesh"],
