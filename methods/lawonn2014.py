@@ -1063,8 +1063,16 @@ class _Run:
                     if not (set(m.edge_faces[m.edge_id(*edges[-1])]) & set(m.edge_faces[m.edge_id(*pj[0])])):
                         edges.append((u, v))
                         owner.append(j - 1)
-                edges += pj
-                owner += [j] * len(pj)
+                for e in pj:
+                    if edges and {e[0], e[1]} == {edges[-1][0], edges[-1][1]}:
+                        # the same edge crossed twice in a row: a fold (a spike of a vertex point between
+                        # two points of one edge, which a release can leave behind); the shortest path
+                        # crosses it neither time
+                        edges.pop()
+                        owner.pop()
+                        continue
+                    edges.append(e)
+                    owner.append(j)
             return edges, owner
 
         def attempt(ia, ib, plist):
