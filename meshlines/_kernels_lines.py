@@ -24,6 +24,7 @@ __all__ = [
     "chain_ids",
     "segment_checks",
     "vertex_segments",
+    "level_segments",
 ]
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
@@ -170,27 +171,33 @@ def segment_positions(V, verts, bary):
 
 
 @njit(**_JIT)
+def _is_degenerate(bary, s):
+    """Whether segment ``s`` has the same surface point at both ends (see :func:`nondegenerate`)."""
+    same = True
+    n0 = 0
+    n1 = 0
+    nzsame = True
+    for c in range(3):
+        a, b = bary[s, 0, c], bary[s, 1, c]
+        if a != b:
+            same = False
+        if a > 0:
+            n0 += 1
+        if b > 0:
+            n1 += 1
+        if (a > 0) != (b > 0):
+            nzsame = False
+    return same or (n0 == 1 and n1 == 1 and nzsame)
+
+
+@njit(**_JIT)
 def nondegenerate(bary):
     """(k,) bool: segments whose end points are different surface points (``lines._drop_degenerate``): not
     the same barycentric coordinates, and not both on the same single vertex."""
     k = bary.shape[0]
     keep = np.ones(k, dtype=np.bool_)
     for s in range(k):
-        same = True
-        n0 = 0
-        n1 = 0
-        nzsame = True
-        for c in range(3):
-            a, b = bary[s, 0, c], bary[s, 1, c]
-            if a != b:
-                same = False
-            if a > 0:
-                n0 += 1
-            if b > 0:
-                n1 += 1
-            if (a > 0) != (b > 0):
-                nzsame = False
-        if same or (n0 == 1 and n1 == 1 and nzsame):
+        if _is_degenerate(bary, s):
             keep[s] = False
     return keep
 
@@ -299,3 +306,87 @@ def vertex_segments(bary):
                 n1 += 1
         out[s] = n0 == 1 and n1 == 1
     return out
+
+
+@njit(**_JIT)
+def _level_face(F, f, c, face, S, cross, lam, r):
+    """Crossings of ``f − c`` on the three edges of ``face`` into row ``r`` of ``cross`` and ``lam`` (as
+    :func:`signed_crossings` on the per-corner values ``S``)."""
+    for j in range(3):
+        S[r, j] = f[F[face, j]] - c
+    for j in range(3):
+        j1 = (j + 1) % 3
+        sa, sb = S[r, j], S[r, j1]
+        cross[r, j] = False
+        lam[r, j] = 0.0
+        if (sa < 0) != (sb < 0):
+            cross[r, j] = True
+            if F[face, j] < F[face, j1]:
+                a, b = sa, sb
+            else:
+                a, b = sb, sa
+            lam[r, j] = _clip01(a / (a - b))
+
+
+@njit(**_JIT)
+def level_segments(F, f, c, i0, count):
+    """Zero sets of ``f − c[l]`` (``f`` per vertex) for the levels ``l = i0[face] + r``, ``r < count[face]``,
+    of every face, as ``lines.zero_crossings`` on the per-corner values ``f[F] − c[l]`` finds them in pass
+    ``r`` (rows of the faces with ``count > r``), degenerate segments dropped.
+
+    Returns face ids (s,), barycentric end points (s, 2, 3), levels (s,) and passes (s,), in the order of the
+    passes and, within a pass, of the faces (the concatenation of the per-pass results).
+    """
+    m = F.shape[0]
+    nc = c.shape[0]
+    maxc = 0
+    total = 0
+    for face in range(m):
+        total += count[face]
+        if count[face] > maxc:
+            maxc = count[face]
+    faces = np.empty(3 * total, dtype=np.int64)
+    bary = np.empty((3 * total, 2, 3))
+    levels = np.empty(3 * total, dtype=np.int64)
+    passes = np.empty(3 * total, dtype=np.int64)
+    row = np.zeros((1, 3), dtype=np.int64)
+    S = np.empty((1, 3))
+    cross = np.zeros((1, 3), dtype=np.bool_)
+    lam = np.zeros((1, 3))
+    tmp = np.empty((3, 2, 3))
+    n = 0
+    for r in range(maxc):
+        for face in range(m):
+            if count[face] <= r:
+                continue
+            lev = min(i0[face] + r, nc - 1)
+            for j in range(3):
+                row[0, j] = F[face, j]
+            _level_face(F, f, c[lev], face, S, cross, lam, 0)
+            cnt = cross[0, 0] + cross[0, 1] + cross[0, 2]
+            ns = 0
+            if cnt == 2:
+                j0 = 0 if cross[0, 0] else 1
+                j1 = 2 if cross[0, 2] else 1
+                _edge_point(row, lam, 0, j0, tmp, 0, 0)
+                _edge_point(row, lam, 0, j1, tmp, 0, 1)
+                ns = 1
+            elif cnt == 3:
+                for j in range(3):
+                    _edge_point(row, lam, 0, j, tmp, j, 0)
+                    for cc in range(3):
+                        tmp[j, 1, cc] = 1.0 / 3.0
+                ns = 3
+            if ns == 0:
+                continue
+            for q in range(ns):
+                if _is_degenerate(tmp, q):
+                    continue
+                faces[n] = face
+                for e in range(2):
+                    for cc in range(3):
+                        bary[n, e, cc] = tmp[q, e, cc]
+                levels[n] = lev
+                passes[n] = r
+                n += 1
+    return faces[:n].copy(), bary[:n].copy(), levels[:n].copy(), passes[:n].copy()

@@ -184,6 +184,11 @@ def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, 
     i0 = np.searchsorted(c, np.minimum(np.minimum(fc[:, 0], fc[:, 1]), fc[:, 2]), side="right")
     i1 = np.searchsorted(c, np.maximum(np.maximum(fc[:, 0], fc[:, 1]), fc[:, 2]), side="right")
     count = np.where(ok, i1 - i0, 0)
+    from meshlines.lines import _compiled
+
+    K = _compiled()
+    if K is not None:
+        return _isophotes_compiled(mesh, K, f, c, i0, count, names, meta)
     faces, bary, types = [], [], []
     for rank in range(int(count.max(initial=0))):
         sel = count > rank
@@ -208,6 +213,36 @@ def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, 
         keep[idx[first]] = True
         faces, bary, types = faces[keep], bary[keep], types[keep]
     order = np.lexsort((np.arange(faces.size), faces, types))
+    faces, bary, types = faces[order], bary[order], types[order]
+    strength = np.repeat(c[types][:, None], 2, axis=1)
+    return LineSet.from_mesh(mesh, faces, bary, strength=strength, types=types, type_names=names, meta=meta)
+
+
+def _isophotes_compiled(mesh, K, f, c, i0, count, names, meta):
+    """The per-level passes of :func:`isophotes` in one compiled loop
+    (:func:`meshlines._kernels_lines.level_segments`), then the same de-duplication and order."""
+    F = mesh.F
+    if not np.isfinite(f).all() and not np.isfinite(f[F[count > 0]]).all():
+        raise ValueError("values: contains NaN or inf")
+    faces, bary, types, passes = K.level_segments(
+        np.ascontiguousarray(F), np.ascontiguousarray(f, dtype=np.float64), np.ascontiguousarray(c),
+        np.ascontiguousarray(i0, dtype=np.int64), np.ascontiguousarray(count, dtype=np.int64),
+    )  # fmt: skip
+    along = K.vertex_segments(bary) if faces.size else np.zeros(0, dtype=bool)
+    if np.any(along):
+        idx = np.flatnonzero(along)
+        ends = np.sort(np.take_along_axis(F[faces[idx]], np.argmax(bary[idx], axis=2), axis=1), axis=1)
+        # within a pass, zero_crossings keeps the first copy of a segment along an edge (whatever its level)
+        _, first = np.unique(np.c_[passes[idx], ends], axis=0, return_index=True)
+        sel = np.sort(first)
+        idx, ends = idx[sel], ends[sel]
+        # then one copy per edge and level over all passes, as in the numpy route
+        _, first = np.unique(np.c_[ends, types[idx]], axis=0, return_index=True)
+        keep = ~along
+        keep[idx[first]] = True
+        faces, bary, types = faces[keep], bary[keep], types[keep]
+    # the order of the numpy route's lexsort by (level, face, position): one stable sort of one integer key
+    order = np.argsort(types * np.int64(mesh.n_faces) + faces, kind="stable")
     faces, bary, types = faces[order], bary[order], types[order]
     strength = np.repeat(c[types][:, None], 2, axis=1)
     return LineSet.from_mesh(mesh, faces, bary, strength=strength, types=types, type_names=names, meta=meta)

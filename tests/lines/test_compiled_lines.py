@@ -148,3 +148,47 @@ def test_constructor_checks_hold_on_the_compiled_path(bumpy_torus):
         ls.subset([len(ls)])
     sub = ls.subset(np.arange(len(ls)) % 3 == 0)
     assert not sub.positions.flags.writeable and len(sub) == (len(ls) + 2) // 3
+
+
+def test_isophotes_match_the_numpy_reference(bumpy_torus):
+    from meshlines.methods.lines_isophotes import isophotes
+
+    m = bumpy_torus
+    cases = [
+        dict(camera=(6.0, 2.0, 5.0), levels=20),
+        dict(light=(0.3, -0.2, 1.0), levels=7),
+        dict(view=(0.0, 0.3, 1.0), levels=10, cull_back=True),
+    ]
+    for kw in cases:
+        fast = isophotes(_fresh(m), **kw)
+        with reference():
+            ref = isophotes(_fresh(m), **kw)
+        assert len(fast) > 100
+        _same(fast, ref)
+        assert fast.type_names == ref.type_names
+
+
+def test_isophotes_along_mesh_edges_are_kept_once():
+    """A flat grid lit so that n·l is exactly a level on whole rows of vertices: the level runs along mesh
+    edges, which both faces of each edge report; compiled and numpy routes keep the same single copies."""
+    from meshlines.methods.lines_isophotes import isophotes
+
+    n = 12
+    x, y = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
+    z = np.where(y <= 0.5, 0.0, (y - 0.5) ** 2)  # flat lower half: n·l equal to the level l_z there
+    V = np.c_[x.ravel(), y.ravel(), z.ravel()]
+    idx = np.arange(n * n).reshape(n, n)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel()
+    F = np.r_[np.c_[a, b, d], np.c_[a, d, c]]
+    mesh = Mesh(V, F)
+    along = 0
+    for levels in ([1.0, 0.999], [0.5, 1.0]):
+        fast = isophotes(_fresh(mesh), light=(0.0, 0.0, 1.0), levels=levels)
+        with reference():
+            ref = isophotes(_fresh(mesh), light=(0.0, 0.0, 1.0), levels=levels)
+        _same(fast, ref)
+        both = ((fast.bary > 0).sum(axis=2) == 1).all(axis=1)
+        along += int(both.sum())
+        rows = np.sort(np.take_along_axis(fast.verts, np.argmax(fast.bary, axis=2), axis=1), axis=1)[both]
+        assert len(np.unique(np.c_[rows, fast.types[both]], axis=0)) == both.sum()  # one copy each
+    assert along > 0
