@@ -236,6 +236,21 @@ def test_t0_sleeve_straightens_a_curve_along_the_boundary_as_one_run():
     assert boundary_points > 50  # the curves do run along the boundary
 
 
+@pytest.mark.realmesh
+def test_every_open_farthest_point_curve_on_the_shared_meshes_passes(shared_meshes):
+    """The README's sentence: every open farthest-point curve (seeds 0-4, 4 picks) on every shared mesh passes
+    all the checks of ``scripts/real_curves.py`` (t = 1 identity, no hairpin, no new self-intersection, K
+    non-increasing) and ends certified at t = 0 (``straighten="sleeve"``, ``rings=None``). Meshes that are
+    refused (brain.obj: non-manifold) are rows with an error, not failures."""
+    pytest.importorskip("potpourri3d")
+    mod = _script()
+    rows = mod.sweep(mod.shared_meshes(shared_meshes), range(5), 4, (False,), log=lambda *a: None)
+    bad = [mod._line(r) for r in rows if r.get("ok") is False]
+    assert not bad, "\n".join(bad)
+    certified = [r for r in rows if r.get("ok")]
+    assert len(certified) >= 40 and all(r["certified"] for r in certified)
+
+
 def _check_sleeve_invariants(mesh, curve, res):
     K = [h["K"] for h in res.history]
     tol = res.params["growth_tol"]
