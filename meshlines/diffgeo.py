@@ -332,6 +332,9 @@ def face_orientation_signs(directions, F):
 # ------------------------------------------------------------------------------------------------------------
 
 
+_CHUNK = 1 << 18  # vertices per chunk of the chunked per-vertex passes (bounded temporaries, same numbers)
+
+
 def _compiled():
     """The compiled kernels (:mod:`meshlines._kernels`, imported on first use: it imports numba)."""
     from . import _kernels
@@ -499,10 +502,15 @@ class DiffGeo:
         K = _compiled()
         m = self.mesh
         V, F, Nf, n = _arg(m.V), _arg(m.F), _arg(m.face_normals), m.n_vertices
+        # the corner angles once, for the areas and the correction, not kept on the mesh unless it has them
+        ang = _arg(m._corner_angles())
+        W = m._cache.get("diffgeo.corner_weights")
+        if W is None:
+            W = self._voronoi_compiled(ang)[2]
         N1 = _arg(K.vertex_normals(V, F, Nf, _arg(m.face_areas), n, False))
         u1, v1 = (_arg(a) for a in K.tangent_frames(N1))
-        II1 = _arg(K.curvature_tensor(V, F, Nf, N1, u1, _arg(self.corner_weights), n))
-        return K.corrected_normals(V, F, Nf, _arg(m.corner_angles), N1, u1, v1, II1)
+        II1 = _arg(K.curvature_tensor(V, F, Nf, N1, u1, _arg(W), n))
+        return K.corrected_normals(V, F, Nf, ang, N1, u1, v1, II1)
 
     @cached_property
     def frames(self):
@@ -521,17 +529,18 @@ class DiffGeo:
         v = np.cross(N, u)
         return _ro(u), _ro(v)
 
-    def _voronoi_compiled(self):
-        """Corner areas, vertex areas and corner weights by the compiled kernel, all three cached on the mesh."""
+    def _voronoi_compiled(self, ang=None):
+        """Corner areas, vertex areas and corner weights by the compiled kernel; the vertex areas and corner
+        weights are cached on the mesh, the corner areas only when :attr:`corner_areas` is asked for (the
+        curvature needs the weights alone: 24 bytes a face less). ``ang``: the corner angles, if at hand."""
         m = self.mesh
-        CA, A, W = _compiled().voronoi_areas(
-            _arg(m.V), _arg(m.F), _arg(m.corner_angles), _arg(m.face_areas), m.n_vertices
-        )
+        if ang is None:
+            ang = _arg(m._corner_angles())
+        CA, A, W = _compiled().voronoi_areas(_arg(m.V), _arg(m.F), ang, _arg(m.face_areas), m.n_vertices)
         cache = m._cache
-        cache.setdefault("diffgeo.corner_areas", _ro(CA))
         cache.setdefault("diffgeo.vertex_areas", _ro(A))
         cache.setdefault("diffgeo.corner_weights", _ro(W))
-        return cache["diffgeo.corner_areas"], cache["diffgeo.vertex_areas"], cache["diffgeo.corner_weights"]
+        return _ro(CA), cache["diffgeo.vertex_areas"], cache["diffgeo.corner_weights"]
 
     @_mesh_cached
     def corner_areas(self):
@@ -660,6 +669,27 @@ class DiffGeo:
             out[:, k] = _cross(N, e) * inv[:, None]
         return out
 
+    def _face_edge_perp_rows(self, start, stop):
+        """Rows ``start:stop`` of :attr:`_face_edge_perp`: from the mesh's cache if it holds them, else
+        computed for those faces only (the same per-face numbers; 72 bytes a face are not kept)."""
+        P = self.mesh._cache.get("diffgeo._face_edge_perp")
+        if P is not None:
+            return P[start:stop]
+        m = self.mesh
+        F = m.F[start:stop]
+        N = m.face_normals[start:stop]
+        area = m.face_areas[start:stop]
+        if self._kernels:
+            return _compiled().face_edge_perp(_arg(m.V), _arg(F), _arg(N), _arg(area))
+        V = m.V
+        twoA = 2.0 * area
+        inv = np.divide(1.0, twoA, out=np.zeros_like(twoA), where=twoA > _EPS)
+        out = np.empty((F.shape[0], 3, 3))
+        for k in range(3):
+            e = V[F[:, (k + 2) % 3]] - V[F[:, (k + 1) % 3]]
+            out[:, k] = _cross(N, e) * inv[:, None]
+        return out
+
     def face_gradient(self, values):
         """Constant gradient of the linear interpolant of a per-vertex field in each face (spec §3.4).
 
@@ -731,8 +761,12 @@ class DiffGeo:
         """
         m = self.mesh
         x = np.asarray(face_values, dtype=np.float64)
-        if x.shape == (m.n_faces,):
-            x = np.repeat(x[:, None], 3, axis=1)
+        if x.shape == (m.n_faces,):  # as _accumulate of the value repeated at the three corners
+            F, w = m.F, self.corner_weights
+            out = np.zeros(m.n_vertices)
+            for k in range(3):
+                out += np.bincount(F[:, k], weights=w[:, k] * x, minlength=m.n_vertices)
+            return out
         if x.shape != (m.n_faces, 3):
             raise ValueError(f"face_values: expected shape ({m.n_faces},) or ({m.n_faces}, 3), got {x.shape}")
         return self._accumulate(x[:, :, None])[:, 0]
@@ -859,6 +893,12 @@ class DiffGeo:
 
     @cached_property
     def _eigen(self):
+        return self._eigen_values()
+
+    def _eigen_values(self):
+        """``(k1, k2, theta)`` from the curvature tensor (:attr:`_eigen` if cached, else not kept)."""
+        if "_eigen" in self.__dict__:
+            return self.__dict__["_eigen"]
         A, B, C = self.curvature_tensor.T
         H = 0.5 * (A + C)
         r = np.hypot(0.5 * (A - C), B)
@@ -880,16 +920,25 @@ class DiffGeo:
         d2 = _cross(self.normals, d1)
         return Principal(_ro(k1), _ro(k2), _ro(d1), _ro(d2))
 
+    def _principal_values(self):
+        """:attr:`principal` if cached, else computed and not kept (for :attr:`dominant` and
+        :attr:`dominant_derivative`, which need it once: 32 bytes a vertex less)."""
+        p = self.__dict__.get("principal")
+        if p is not None:
+            return p
+        return type(self).principal.func(self)
+
     @cached_property
     def dominant(self):
         """:class:`Dominant` ``(kappa1, kappa2, dir1, dir2)`` with ``|kappa1| ≥ |kappa2|``, ``dir2 = n ×
         dir1``."""
-        k1, k2, d1, d2 = self.principal
+        k1, k2, d1, d2 = self._principal_values()
         swap = np.abs(k2) > np.abs(k1)
         kap1 = np.where(swap, k2, k1)
         kap2 = np.where(swap, k1, k2)
         e1 = np.where(swap[:, None], d2, d1)
         e2 = _cross(self.normals, e1)
+        self.__dict__["_dominant_swap"] = _ro(swap)  # for dominant_derivative (1 byte a vertex)
         return Dominant(_ro(kap1), _ro(kap2), _ro(e1), _ro(e2))
 
     @cached_property
@@ -984,7 +1033,13 @@ class DiffGeo:
     @cached_property
     def derivative_principal(self):
         """(n, 4) ``C`` in the signed principal frame ``(d1, d2)``: ``a = D_{d1} k1``, ``d = D_{d2} k2``."""
-        _, _, theta = self._eigen
+        return self._derivative_principal()
+
+    def _derivative_principal(self):
+        Cp = self.__dict__.get("derivative_principal")
+        if Cp is not None:
+            return Cp
+        _, _, theta = self._eigen_values()
         c, s = np.cos(theta), np.sin(theta)
         e0 = np.stack([c, s], axis=1)
         e1 = np.stack([-s, c], axis=1)
@@ -994,10 +1049,31 @@ class DiffGeo:
     def dominant_derivative(self):
         """(n,) ``D_{dir1} kappa1 = C(dir1, dir1, dir1)`` for the dominant curvature (sign follows
         ``dir1``)."""
-        Cp = self.derivative_principal
-        swap = np.abs(self.principal.k2) > np.abs(self.principal.k1)
-        # dir1 = d2 where swapped: C(d2, d2, d2) = d
-        return _ro(np.where(swap, Cp[:, 3], Cp[:, 0]))
+        swap = self.__dict__.get("_dominant_swap")  # left by dominant
+        if swap is None:
+            k1, k2 = self._principal_values()[:2]
+            swap = np.abs(k2) > np.abs(k1)
+        Cp = self.__dict__.get("derivative_principal")
+        if Cp is not None:
+            # dir1 = d2 where swapped: C(d2, d2, d2) = d
+            return _ro(np.where(swap, Cp[:, 3], Cp[:, 0]))
+        # entries a and d of derivative_principal only, in chunks of vertices (the same numbers)
+        C = self.derivative_tensor
+        eig = self.__dict__.get("_eigen")
+        out = np.empty(C.shape[0])
+        for a in range(0, C.shape[0], _CHUNK):
+            sl = slice(a, a + _CHUNK)
+            if eig is not None:
+                theta = eig[2][sl]
+            else:
+                A, B, Cc = self.curvature_tensor[sl].T
+                theta = 0.5 * np.arctan2(2.0 * B, A - Cc)  # as in _eigen_values
+            c, s = np.cos(theta), np.sin(theta)
+            e0 = np.stack([c, s], axis=1)
+            e1 = np.stack([-s, c], axis=1)
+            Cs = C[sl]
+            out[sl] = np.where(swap[sl], _trilinear(Cs, e1, e1, e1), _trilinear(Cs, e0, e0, e0))
+        return _ro(out)
 
     def transport_derivative_tensor(self, src, dst):
         """Derivative tensors of vertices ``src`` re-expressed in the frames of vertices ``dst``.

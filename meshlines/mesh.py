@@ -751,18 +751,31 @@ class Mesh:
 
     @cached_property
     def _face_geometry(self):
-        """Cross products, areas, normals and corner angles in one compiled pass for large meshes (the same
-        numbers as the numpy code below, ``tests/kernel/test_mesh.py``), None for small ones, where importing
-        numba would cost more than it saves."""
+        """The compiled face pass (:func:`meshlines._kernels.face_geometry`) for large meshes, None for small
+        ones, where importing numba would cost more than it saves. It gives the same numbers as the numpy
+        code below (``tests/kernel/test_mesh.py``)."""
         if self.n_faces < _COMPILED_FACE_GEOMETRY:
             return None
         from . import _kernels
 
+        return _kernels.face_geometry
+
+    def _compiled_face_pass(self, what):
+        """Face normals (``what="normals"``) or corner angles (``"angles"``), (m, 3), from the compiled face
+        pass run over chunks of faces: only the array asked for is kept (the pass's cross products, areas and
+        the other array are per-chunk temporaries)."""
+        kernel = self._face_geometry
         V = np.ascontiguousarray(self._V, dtype=np.float64)
         F = np.ascontiguousarray(self._F, dtype=np.int64)
-        C, area, N, s, c = _kernels.face_geometry(V, F)
-        del C  # not kept: 24 bytes a face that only the numpy fallback below needs
-        return None, area, N, np.arctan2(s, c, out=s)
+        out = np.empty(F.shape, dtype=np.float64)
+        step = _CHUNK >> 2
+        for a in range(0, F.shape[0], step):
+            _, _, N, s, c = kernel(V, F[a : a + step])
+            if what == "normals":
+                out[a : a + N.shape[0]] = N
+            else:
+                np.arctan2(s, c, out=out[a : a + s.shape[0]])
+        return out
 
     @cached_property
     def _face_cross(self):
@@ -771,16 +784,14 @@ class Mesh:
 
     @cached_property
     def face_areas(self) -> np.ndarray:
-        if "_face_geometry" in self.__dict__ or self.n_faces < _COMPILED_FACE_GEOMETRY:
-            if self._face_geometry is not None:
-                return _readonly(self._face_geometry[1])
+        if self.n_faces < _COMPILED_FACE_GEOMETRY:
             return _readonly(0.5 * np.linalg.norm(self._face_cross, axis=1))
-        # a large mesh whose normals and angles nobody asked for yet (the checks, `info`): the areas alone,
-        # in chunks (8 bytes a face instead of 56), with the numpy code the compiled pass matches
+        # a large mesh: the areas alone, in chunks (8 bytes a face instead of 56), with the numpy code the
+        # compiled pass matches
         V, F = self._V, self._F
         out = np.empty(F.shape[0])
-        for a in range(0, F.shape[0], 1 << 20):
-            f = F[a : a + (1 << 20)]
+        for a in range(0, F.shape[0], _CHUNK):
+            f = F[a : a + _CHUNK]
             p0 = V[f[:, 0]]
             out[a : a + f.shape[0]] = 0.5 * np.linalg.norm(np.cross(V[f[:, 1]] - p0, V[f[:, 2]] - p0), axis=1)
         return _readonly(out)
@@ -789,16 +800,19 @@ class Mesh:
     def face_normals(self) -> np.ndarray:
         """(m, 3) unit face normals (zero for degenerate faces)."""
         if self._face_geometry is not None:
-            return _readonly(self._face_geometry[2])
+            return _readonly(self._compiled_face_pass("normals"))
         c = self._face_cross
         nrm = np.linalg.norm(c, axis=1, keepdims=True)
         return _readonly(np.divide(c, nrm, out=np.zeros_like(c), where=nrm > 0))
 
-    @cached_property
-    def corner_angles(self) -> np.ndarray:
-        """(m, 3) interior angle of face ``f`` at corner ``k`` (at vertex ``F[f, k]``), via atan2."""
+    def _corner_angles(self):
+        """:attr:`corner_angles` if they are cached, else computed and not kept (for callers that need them
+        once, such as the curvature kernel's areas and normal correction)."""
+        ca = self.__dict__.get("corner_angles")
+        if ca is not None:
+            return ca
         if self._face_geometry is not None:
-            return _readonly(self._face_geometry[3])
+            return _readonly(self._compiled_face_pass("angles"))
         V, F = self._V, self._F
         X, Y, Z = (np.ascontiguousarray(V[:, j])[F] for j in range(3))  # (m, 3) coordinates of the corners
         out = np.empty(F.shape, dtype=np.float64)
@@ -810,6 +824,11 @@ class Mesh:
             # |u × w| and u·w summed in the order of np.linalg.norm and np.einsum
             out[:, k] = np.arctan2(np.sqrt(cx * cx + cy * cy + cz * cz), (ux * wx + uz * wz) + uy * wy)
         return _readonly(out)
+
+    @cached_property
+    def corner_angles(self) -> np.ndarray:
+        """(m, 3) interior angle of face ``f`` at corner ``k`` (at vertex ``F[f, k]``), via atan2."""
+        return self._corner_angles()
 
     @cached_property
     def angle_sums(self) -> np.ndarray:

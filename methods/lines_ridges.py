@@ -9,7 +9,13 @@ import numpy as np
 
 from meshlines._validation import check_choice, check_in_range, check_int
 from meshlines.diffgeo import DiffGeo, face_orientation_signs
-from meshlines.lines import LineSet, length_scale, near_boundary, zero_crossings_unsigned
+from meshlines.lines import (
+    LineSet,
+    _dedupe_edge_segments,
+    length_scale,
+    near_boundary,
+    zero_crossings_unsigned,
+)
 from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
 
@@ -18,6 +24,7 @@ from .lines_presets import preset_params
 __all__ = ["ridges_valleys", "ridge_fields", "RidgeFields", "RidgesValleys"]
 
 _KINDS = ("both", "ridges", "valleys")
+_CHUNK = 1 << 18  # faces per chunk of the per-face passes (bounded temporaries, the same numbers)
 _DERIVATIVES = ("tensor", "gradient")
 
 
@@ -74,18 +81,26 @@ def ridge_fields(mesh, *, derivative="tensor"):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
     check_choice(derivative, _DERIVATIVES, name="derivative")
     geo = DiffGeo.of(mesh)
+    if derivative == "tensor":
+        _ = geo.derivative_tensor  # before the dominant frame: its kernel's accumulators are the peak
     kap1, kap2, d1, _ = geo.dominant
     if derivative == "tensor":
         e = np.array(geo.dominant_derivative)
     else:
         e = np.einsum("ij,ij->i", geo.vertex_gradient(kap1), d1)
     F = mesh.F
-    sg = face_orientation_signs(d1, F)
-    grad_e = geo.corner_gradient(e[F] * sg)  # (m, 3): gradient of the consistently oriented e
-    dface = np.einsum("fk,fkj->fj", sg, d1[F])  # mean oriented direction in the face (unnormalised)
-    nrm = np.linalg.norm(dface, axis=1)
-    e2_face = np.einsum("ij,ij->i", grad_e, dface) / np.where(nrm > 0, nrm, 1.0)
+    # per chunk of faces (the same per-face numbers; the (m, 3, 3) temporaries of all faces at once would be
+    # 200 bytes a face): e2 per face from the gradient of the consistently oriented e
+    e2_face = np.empty(F.shape[0])
+    for a in range(0, F.shape[0], _CHUNK):
+        f = F[a : a + _CHUNK]
+        sg = face_orientation_signs(d1, f)
+        grad_e = np.einsum("fk,fkj->fj", e[f] * sg, geo._face_edge_perp_rows(a, a + _CHUNK))
+        dface = np.einsum("fk,fkj->fj", sg, d1[f])  # mean oriented direction in the face (unnormalised)
+        nrm = np.linalg.norm(dface, axis=1)
+        e2_face[a : a + f.shape[0]] = np.einsum("ij,ij->i", grad_e, dface) / np.where(nrm > 0, nrm, 1.0)
     e2 = geo.vertex_average(e2_face)
+    del e2_face
     a1 = np.abs(kap1)
     aniso = np.divide(a1 - np.abs(kap2), a1, out=np.zeros_like(a1), where=a1 > 0)
     return RidgeFields(kap1, kap2, d1, e, e2, aniso)
@@ -214,7 +229,13 @@ def ridges_valleys(
     rings = check_int(boundary_rings, name="boundary_rings", minimum=-1)
     rf = ridge_fields(mesh, derivative=derivative)
     F = mesh.F
-    ok = (rf.anisotropy[F] >= umb).all(axis=1) & ~near_boundary(mesh, rings)[F].any(axis=1)
+
+    def all_corners(vertex_mask):  # (m,) bool: the mask holds at the three corners (column gathers)
+        return vertex_mask[F[:, 0]] & vertex_mask[F[:, 1]] & vertex_mask[F[:, 2]]
+
+    ok = all_corners(rf.anisotropy >= umb)
+    if rings >= 0 and mesh.is_boundary_vertex.any():  # near_boundary marks nothing on a closed mesh
+        ok &= all_corners(~near_boundary(mesh, rings))
     params = {
         "threshold": thr,
         "kind": kind,
@@ -228,21 +249,30 @@ def ridges_valleys(
     }
     meta = {"method": "ridges_valleys", "params": params, "min_strength_abs": tau}
     parts = [LineSet.empty(mesh, ("ridge", "valley"), meta=meta)]  # both labels, in this order, always
+    strength = np.abs(rf.kappa1)
     for label, sigma in (("ridge", 1.0), ("valley", -1.0)):
         if kind != "both" and kind != label + "s":
             continue
-        faces = ok & (sigma * rf.kappa1[F] > 0).all(axis=1)
-        ls = zero_crossings_unsigned(
-            mesh,
-            rf.e,
-            rf.dir1,
-            faces=faces,
-            strength=np.abs(rf.kappa1),
-            gate=-sigma * rf.e2,
-            max_angle=max_angle,
-            label=label,
-            meta=meta,
-        )
+        ids = np.flatnonzero(ok & all_corners(sigma * rf.kappa1 > 0))
+        gate = -sigma * rf.e2
+        # in chunks of faces, joined in face order: the segments of one call on all faces (a segment along a
+        # mesh edge found by two faces in different chunks is kept once, as one call does)
+        pieces = [
+            zero_crossings_unsigned(
+                mesh,
+                rf.e,
+                rf.dir1,
+                faces=ids[a : a + _CHUNK],
+                strength=strength,
+                gate=gate,
+                max_angle=max_angle,
+                label=label,
+                meta=meta,
+            )
+            for a in range(0, max(ids.size, 1), _CHUNK)
+        ]
+        ls = pieces[0] if len(pieces) == 1 else _dedupe_edge_segments(LineSet.concatenate(pieces, meta=meta))
+        del pieces
         if tau > 0 and len(ls):
             ls = ls.filter_strength(tau)
         parts.append(ls.filter_integral(thr))
