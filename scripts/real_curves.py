@@ -136,6 +136,9 @@ def run_case(mesh, solver, straightener, seed, picks, closed):
     t_sleeve = time.perf_counter() - tic
     gap = geo.geodesic_gap
     row.update(gap=gap.gap, reason0=geo.reason, it0=geo.iterations)
+    if not _monotone(geo, geo.params["growth_tol"]):
+        row["monotone"] = False
+        fails.append("K increased (sleeve)")
     try:
         tic = time.perf_counter()
         ef = straightener.straighten(curve)
