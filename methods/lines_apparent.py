@@ -269,15 +269,130 @@ def _kern_candidates(F, e, T, q1, thr, skip, c, cull, out):
         out[f] = cross
 
 
+def _kern_extract(V, F, e, Tg, q1, thr, skip, c, cull):
+    """The extraction of :meth:`ApparentRidgeSolver.lines` in one pass over the faces: the candidate test of
+    :func:`_kern_candidates`, the crossings and segments of ``zero_crossings_unsigned`` (its compiled kernels'
+    formulas), degenerate segments dropped, end point positions and strengths, and per segment whether it
+    passes the strength filter.
+
+    Returns faces (s,), bary (s, 2, 3), positions (s, 2, 3), strength (s, 2) and keep (s,), in face order.
+    """
+    m = F.shape[0]
+    cand = np.empty(m, dtype=np.int64)
+    nc = 0
+    for f in range(m):
+        a, b, d = F[f, 0], F[f, 1], F[f, 2]
+        ok = not (skip[a] or skip[b] or skip[d])
+        ok = ok and (q1[a] > thr or q1[b] > thr or q1[d] > thr)
+        if cull:
+            ok = ok and (c[a] > 0.0 or c[b] > 0.0 or c[d] > 0.0)
+        cross = False
+        if ok:
+            for k in range(3):
+                x, y = F[f, k], F[f, (k + 1) % 3]
+                dd = Tg[x, 0] * Tg[y, 0] + Tg[x, 1] * Tg[y, 1] + Tg[x, 2] * Tg[y, 2]
+                if e[x] * e[y] * (-1.0 if dd < 0.0 else 1.0) < 0.0:
+                    cross = True
+        if cross:
+            cand[nc] = f
+            nc += 1
+    faces = np.empty(3 * nc, dtype=np.int64)
+    bary = np.empty((3 * nc, 2, 3))
+    pos = np.empty((3 * nc, 2, 3))
+    strength = np.empty((3 * nc, 2))
+    keep = np.empty(3 * nc, dtype=np.bool_)
+    crs = np.zeros(3, dtype=np.bool_)
+    lam = np.zeros(3)
+    tmp = np.empty((3, 2, 3))
+    n = 0
+    for r in range(nc):
+        f = cand[r]
+        for j in range(3):
+            p, q = F[f, j], F[f, (j + 1) % 3]
+            lo, hi = (p, q) if p < q else (q, p)
+            ea, eb = e[lo], e[hi]
+            dd = (Tg[lo, 0] * Tg[hi, 0] + Tg[lo, 2] * Tg[hi, 2]) + Tg[lo, 1] * Tg[hi, 1]
+            crs[j] = False
+            lam[j] = 0.0
+            if ea * eb * (-1.0 if dd < 0 else 1.0) < 0:
+                crs[j] = True
+                t = abs(ea) / (abs(ea) + abs(eb))
+                lam[j] = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        cnt = crs[0] + crs[1] + crs[2]
+        ns = 0
+        if cnt == 2:
+            j0 = 0 if crs[0] else 1
+            j1 = 2 if crs[2] else 1
+            _edge_bary(F, f, lam, j0, tmp, 0, 0)
+            _edge_bary(F, f, lam, j1, tmp, 0, 1)
+            ns = 1
+        elif cnt == 3:
+            for j in range(3):
+                _edge_bary(F, f, lam, j, tmp, j, 0)
+                for cc in range(3):
+                    tmp[j, 1, cc] = 1.0 / 3.0
+            ns = 3
+        i0, i1, i2 = F[f, 0], F[f, 1], F[f, 2]
+        for sg in range(ns):
+            # degenerate: the same surface point at both ends (lines._drop_degenerate)
+            same = True
+            n0 = 0
+            n1 = 0
+            nzsame = True
+            for cc in range(3):
+                x0, x1 = tmp[sg, 0, cc], tmp[sg, 1, cc]
+                same = same and x0 == x1
+                n0 += x0 > 0
+                n1 += x1 > 0
+                nzsame = nzsame and (x0 > 0) == (x1 > 0)
+            if same or (n0 == 1 and n1 == 1 and nzsame):
+                continue
+            faces[n] = f
+            smax = -np.inf
+            for end in range(2):
+                w0, w1, w2 = tmp[sg, end, 0], tmp[sg, end, 1], tmp[sg, end, 2]
+                bary[n, end, 0], bary[n, end, 1], bary[n, end, 2] = w0, w1, w2
+                for j in range(3):
+                    pos[n, end, j] = (w0 * V[i0, j] + w1 * V[i1, j]) + w2 * V[i2, j]
+                sv = (w0 * q1[i0] + w2 * q1[i2]) + w1 * q1[i1]
+                strength[n, end] = sv
+                smax = max(smax, sv)
+            ok = smax > thr
+            keep[n] = ok
+            n += 1
+    return faces[:n].copy(), bary[:n].copy(), pos[:n].copy(), strength[:n].copy(), keep[:n].copy()
+
+
+def _edge_bary(F, f, lam, j, out, s, end):
+    """Barycentric weights of the crossing on edge ``j`` of face ``f`` (``lines._edge_weights``)."""
+    t = lam[j]
+    if t < 1e-12:
+        t = 0.0
+    elif t > 1.0 - 1e-12:
+        t = 1.0
+    j1 = (j + 1) % 3
+    for c in range(3):
+        out[s, end, c] = 0.0
+    if F[f, j] < F[f, j1]:
+        out[s, end, j], out[s, end, j1] = 1.0 - t, t
+    else:
+        out[s, end, j], out[s, end, j1] = t, 1.0 - t
+
+
 _COMPILED = {}
 
 
 def _jit(fn):
-    """``numba.njit(cache=True)(fn)``, compiled once per process (numba is imported here, lazily)."""
+    """``numba.njit(cache=True)(fn)``, compiled once per process (numba is imported here, lazily); the
+    helpers a kernel calls are compiled with it."""
     f = _COMPILED.get(fn.__name__)
     if f is None:
         from numba import njit
 
+        if fn is _kern_extract:
+            global _edge_bary
+            if not hasattr(_edge_bary, "py_func"):
+                _edge_bary = njit(cache=True, nogil=True, error_model="numpy")(_edge_bary)
         f = njit(cache=True, nogil=True, error_model="numpy")(fn)
         _COMPILED[fn.__name__] = f
     return f
@@ -472,6 +587,46 @@ class ApparentRidgeSolver:
             self._scales[key] = length_scale(self.mesh, scale)
         return self._scales[key]
 
+    def _extract(self, e, vc, T, rings, cull, maximum_test, meta):
+        """The segments of :meth:`lines` before the integral filter, by :func:`_kern_extract` (the numpy and
+        per-step route in :meth:`lines` is the reference): the same segments, end points and order."""
+        mesh = self.mesh
+        if not (np.all(np.isfinite(e)) and np.all(np.isfinite(vc.tangent))):
+            raise ValueError("values, directions: contain NaN or inf")
+        faces, bary, pos, strength, keep = _jit(_kern_extract)(
+            mesh.V, mesh.F, e, vc.tangent, vc.q1, T, self._near_boundary(rings), vc.ndotv, bool(cull)
+        )
+        if faces.size and maximum_test:
+            sel = np.flatnonzero(keep)
+            ok = np.empty(sel.size, dtype=bool)
+            _jit(_kern_maximum_test)(
+                mesh.V,
+                mesh.face_normals,
+                faces[sel],
+                mesh.F[faces[sel]],
+                pos[sel],
+                e[:, None] * vc.tangent,
+                ok,
+            )
+            keep[sel] = ok
+        if faces.size:
+            from meshlines import _kernels_lines
+
+            along = _kernels_lines.vertex_segments(bary)
+            if along.any():  # one copy of a segment along a mesh edge (lines._dedupe_edge_segments)
+                idx = np.flatnonzero(along)
+                v = np.where(bary[idx] > 0, mesh.F[faces[idx]][:, None, :], -1).max(axis=2)
+                _, first = np.unique(np.c_[v.min(axis=1), v.max(axis=1)], axis=0, return_index=True)
+                dup = along.copy()
+                dup[idx[first]] = False
+                keep &= ~dup
+        sel = np.flatnonzero(keep)
+        faces = faces[sel]
+        return LineSet._checked(
+            faces, mesh.F[faces], bary[sel], pos[sel], strength[sel], np.zeros(sel.size, dtype=np.int64),
+            (_LABEL,), mesh.n_vertices, mesh.n_faces, meta,
+        )  # fmt: skip
+
     def lines(
         self,
         *,
@@ -516,6 +671,11 @@ class ApparentRidgeSolver:
         # an exact zero (a vertex on a symmetry line of the mesh) counts as positive along the stored
         # direction, so that the line passes through the vertex instead of breaking there
         e = np.where(fld.e == 0.0, 1e-150, fld.e)
+        if DiffGeo._kernels:
+            ls = self._extract(e, vc, T, rings, cull_backfaces, maximum_test, meta)
+            if tint > 0 and len(ls):
+                ls = ls.filter_integral(tint)
+            return ls if len(ls) else LineSet.empty(mesh, (_LABEL,), meta=meta)
         cand = np.empty(mesh.n_faces, dtype=bool)
         _jit(_kern_candidates)(
             mesh.F, e, vc.tangent, vc.q1, T, self._near_boundary(rings), vc.ndotv, bool(cull_backfaces),
