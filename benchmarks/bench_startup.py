@@ -1,10 +1,12 @@
 """Start-up time of the command line: ``meshlines --help``, ``meshlines info MESH``, ``import meshlines.cli``.
 
-Each command runs ``--repeats`` times in a fresh interpreter; the table gives the median wall and CPU
-(user + system) seconds and the ratio of the wall time to the same run's reference, a bare ``python -c
-pass``, and beside an interpreter that imports what ``meshlines --help`` used to import (every subcommand
-module, SciPy's csgraph). The CPU time is the steadier figure on a shared machine. ``--importtime`` also
-prints the slowest cumulative imports of ``python -X importtime -c "import meshlines.cli"``.
+Each command runs ``--repeats`` times in a fresh interpreter; the table gives the median and the smallest wall
+time, the median CPU (user + system) seconds and the ratio of the median wall time to the same run's
+reference, a bare ``python -c pass``, and beside an interpreter that imports what ``meshlines --help`` used to
+import (every subcommand module, SciPy's csgraph). The CPU time is the steadier figure on a shared machine,
+and the smallest wall time the nearest to an idle machine's. The load average before and after the run is
+printed with the table. ``--importtime`` also prints the slowest cumulative imports of ``python -X importtime
+-c "import meshlines.cli"``.
 
 Usage::
 
@@ -37,7 +39,7 @@ def _time(cmd, repeats):
         walls.append(time.perf_counter() - tic)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpus.append((after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime))
-    return statistics.median(walls), statistics.median(cpus)
+    return statistics.median(walls), min(walls), statistics.median(cpus)
 
 
 def _default_mesh(tmp):
@@ -74,13 +76,20 @@ def main(argv=None):
             ("meshlines --help", [*entry, "--help"]),
             (f"meshlines info {Path(mesh).name}", [*entry, "info", mesh]),
         ]
+        load0 = os.getloadavg()
         results = [(label, *_time(cmd, repeats)) for label, cmd in rows]
+        load1 = os.getloadavg()
     ref = results[0][1]
     print(
-        f"{'command':<40} {'wall s':>8} {'cpu s':>8} {'wall / ref':>11}   (median of {repeats}, {os.cpu_count()} cores)"
+        f"{'command':<40} {'wall s':>8} {'min s':>8} {'cpu s':>8} {'wall / ref':>11}"
+        f"   (median of {repeats}, {os.cpu_count()} cores)"
     )
-    for label, wall, cpu in results:
-        print(f"{label:<40} {wall:8.3f} {cpu:8.3f} {wall / ref:11.2f}")
+    for label, wall, best, cpu in results:
+        print(f"{label:<40} {wall:8.3f} {best:8.3f} {cpu:8.3f} {wall / ref:11.2f}")
+    print(
+        f"load average (1, 5, 15 min): before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, after "
+        f"{load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}"
+    )
     if args.importtime:
         r = subprocess.run(
             [py, "-X", "importtime", "-c", "import meshlines.cli"], capture_output=True, text=True
