@@ -40,6 +40,8 @@ one cold run of "all view-indep." in this process and this process's maximum RSS
 
 Run:  python benchmarks/bench_lines.py [--quick] [--repeats N] [--no-reference] [--compile] [--no-cpp]
       python benchmarks/bench_lines.py --real   (kernel vs libigl vs C++ on Loop-subdivided fandisk, bunny)
+      python benchmarks/bench_lines.py --real --near-50k   (kernel vs the C++ builds, wall and CPU time, on
+                                                            brain, fandisk x1 Loop, bunny x2 Loop)
 """
 
 from __future__ import annotations
@@ -316,6 +318,88 @@ def real_mesh_rows(repeats, names=("fandisk", "bunny"), target_faces=700_000, va
     return rows
 
 
+def _cpu_medians(fn, repeats):
+    """Wall-clock and CPU-time (this thread) medians of ``fn()`` over ``repeats`` runs."""
+    wall, cpu = [], []
+    for _ in range(repeats):
+        gc.collect()
+        t0, c0 = time.perf_counter(), time.thread_time()
+        fn()
+        cpu.append(time.thread_time() - c0)
+        wall.append(time.perf_counter() - t0)
+    return wall, cpu
+
+
+def near_50k_meshes():
+    """The real meshes near 50k faces of the per-view rows (label, Mesh): the brain as stored (36,752
+    faces), fandisk after one Loop step (57,816) and bunny after two (111,456)."""
+    from meshlines.datasets_gen.catalogue import real_mesh_catalogue
+    from meshlines.io import read_mesh
+
+    cat = {m.name: m for m in real_mesh_catalogue()}
+    out = []
+    if cat["brain"].exists:
+        out.append(("brain", Mesh.from_file(cat["brain"].path, allow_nonmanifold=True)))
+    import igl
+
+    for name, levels in (("fandisk", 1), ("bunny", 2)):
+        if cat[name].exists:
+            V, F = read_mesh(cat[name].path)
+            V, F = igl.loop(np.asarray(V, np.float64), np.asarray(F, np.int64), levels)
+            out.append((f"{name} x{levels} Loop", Mesh(V, F)))
+    return out
+
+
+def near_50k_rows(repeats=7, rounds=3, variants=CPP_VARIANTS):
+    """Kernel (default corrected normals) vs the C++ reference on :func:`near_50k_meshes`, in ``rounds``
+    alternating rounds of ``repeats`` runs each (ours, then every C++ build), so that both sides see the same
+    load; medians of wall-clock and of CPU time (``time.thread_time`` here, ``std::clock`` in the C++).
+    Ratios are ours / C++ for the kernel without the per-face normals, areas and angles on both sides."""
+    meshes = near_50k_meshes()
+    if not meshes:
+        return ["../shared/meshes not found (set MESHLINES_SHARED_MESHES)"]
+    cpp = load_cpp_reference()
+    compiler = cpp.find_compiler()
+    exes = {}
+    if compiler is not None:
+        for flags in variants:
+            try:
+                exes[flags] = cpp.build(flags, compiler=compiler)
+            except Exception as e:  # a failing build must not fail the benchmark
+                print(f"C++ {' '.join(flags)}: build failed ({type(e).__name__})")  # noqa: T201
+    lines = [
+        f"kernel (corrected normals, areas, curvature, derivative) vs {CPP_LABEL}; {rounds} rounds x "
+        f"{repeats} runs, medians; ratios ours/C++ without the face pass",
+        f"{'mesh':<30}{'build':<30}{'ours wall':>10}{'C++ wall':>10}{'ratio':>7}{'ours CPU':>10}{'C++ CPU':>10}"
+        f"{'ratio':>7}",
+    ]
+    for label, mesh in meshes:
+        kernel(mesh)  # compiled kernels loaded outside the timings
+        ours_w, ours_c = [], []
+        cw = {f: [] for f in exes}
+        cc = {f: [] for f in exes}
+        for _ in range(rounds):
+            w, c = _cpu_medians(lambda mesh=mesh: kernel(mesh), repeats)
+            ours_w += w
+            ours_c += c
+            for flags, exe in exes.items():
+                info, _ = cpp.run(exe, mesh.V, mesh.F, repeats=repeats)
+                cw[flags] += [t - f for t, f in zip(info["times"], info["phases"]["face_geometry"])]
+                cc[flags] += [t - f for t, f in zip(info["cpu_times"], info["cpu_face_geometry"])]
+        mw, mc = statistics.median(ours_w), statistics.median(ours_c)
+        name = f"{label} ({mesh.n_faces:,} f.)"
+        if not exes:
+            lines.append(f"{name:<30}{'no C++ compiler':<30}{1e3 * mw:>10.1f}")
+        for flags in exes:
+            w, c = statistics.median(cw[flags]), statistics.median(cc[flags])
+            lines.append(
+                f"{name:<30}{' '.join(flags):<30}{1e3 * mw:>10.1f}{1e3 * w:>10.1f}{mw / w:>7.2f}"
+                f"{1e3 * mc:>10.1f}{1e3 * c:>10.1f}{mc / c:>7.2f}"
+            )
+            name = ""
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a ~65k-face mesh (two subdivisions), one repeat")
@@ -328,7 +412,18 @@ def main():
         action="store_true",
         help="only the kernel vs libigl vs C++ rows on Loop-subdivided fandisk and bunny (../shared/meshes)",
     )
+    ap.add_argument(
+        "--near-50k",
+        action="store_true",
+        help="with --real: the kernel vs the C++ builds on the real meshes near 50k faces (wall and CPU time)",
+    )
     args = ap.parse_args()
+    if args.real and args.near_50k:
+        if args.quick:
+            print("\n".join(near_50k_rows(repeats=1, rounds=1, variants=CPP_VARIANTS[:1])))  # noqa: T201
+        else:
+            print("\n".join(near_50k_rows(repeats=args.repeats if args.repeats != 3 else 7)))  # noqa: T201
+        return
     if args.real:
         if args.quick:  # a smoke run: one mesh, one subdivision level, the -O2 build only
             rows = real_mesh_rows(1, names=("fandisk",), target_faces=40_000, variants=CPP_VARIANTS[:1])
