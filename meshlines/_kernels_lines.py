@@ -25,6 +25,7 @@ __all__ = [
     "segment_checks",
     "vertex_segments",
     "level_segments",
+    "gate_segments",
 ]
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
@@ -390,3 +391,76 @@ def level_segments(F, f, c, i0, count):
                 passes[n] = r
                 n += 1
     return faces[:n].copy(), bary[:n].copy(), levels[:n].copy(), passes[:n].copy()
+
+
+@njit(**_JIT)
+def _gate_root(a, b):
+    """``a / (a − b)`` if it lies strictly inside (0, 1) and ``a != b``, else NaN (``_apply_gate``'s root)."""
+    if a == b:
+        return np.nan
+    u = a / (a - b)
+    if u > 0 and u < 1:
+        return u
+    return np.nan
+
+
+@njit(**_JIT)
+def gate_segments(bary, num, den, has_den):
+    """The pieces of the segments ``bary`` (k, 2, 3) where ``num/den > 0`` (``lines._apply_gate``), with
+    ``num``, ``den`` the per-corner values (k, 3) of each segment's face (``den`` ignored unless
+    ``has_den``; then 1).
+
+    Returns the segment (p,), the piece index ``j`` (p,) and the barycentric end points (p, 2, 3), clipped
+    at 0 and normalised, piece by piece in segment order (the caller orders them by face, ``j``, segment).
+    Inner products are summed ``(p0 + p2) + p1`` (as ``np.einsum("kc,kc->k")``), the normalising sums
+    left to right (as ``sum(axis=2)``).
+    """
+    k = bary.shape[0]
+    seg = np.empty(3 * k, dtype=np.int64)
+    piece = np.empty(3 * k, dtype=np.int64)
+    out = np.empty((3 * k, 2, 3))
+    br = np.empty(4)
+    n = 0
+    for s in range(k):
+        n0 = (bary[s, 0, 0] * num[s, 0] + bary[s, 0, 2] * num[s, 2]) + bary[s, 0, 1] * num[s, 1]
+        n1 = (bary[s, 1, 0] * num[s, 0] + bary[s, 1, 2] * num[s, 2]) + bary[s, 1, 1] * num[s, 1]
+        if has_den:
+            d0 = (bary[s, 0, 0] * den[s, 0] + bary[s, 0, 2] * den[s, 2]) + bary[s, 0, 1] * den[s, 1]
+            d1 = (bary[s, 1, 0] * den[s, 0] + bary[s, 1, 2] * den[s, 2]) + bary[s, 1, 1] * den[s, 1]
+        else:
+            d0 = 1.0
+            d1 = 1.0
+        br[0] = 0.0
+        br[1] = _gate_root(n0, n1)
+        br[2] = _gate_root(d0, d1)
+        br[3] = 1.0
+        br.sort()  # NaN last, as np.sort
+        for j in range(3):
+            ua, ub = br[j], br[j + 1]
+            if not (math.isfinite(ua) and math.isfinite(ub) and ub > ua):
+                continue
+            um = 0.5 * (ua + ub)
+            nm = n0 + um * (n1 - n0)
+            dm = d0 + um * (d1 - d0)
+            if not nm * dm > 0:
+                continue
+            for e in range(2):
+                u = ua if e == 0 else ub
+                tot = 0.0
+                for c in range(3):
+                    b0, b1 = bary[s, 0, c], bary[s, 1, c]
+                    if e == 0 and ua == 0:
+                        x = b0
+                    elif e == 1 and ub == 1:
+                        x = b1
+                    else:
+                        x = b0 + u * (b1 - b0)
+                    x = max(x, 0.0)
+                    out[n, e, c] = x
+                    tot = x if c == 0 else tot + x
+                for c in range(3):
+                    out[n, e, c] /= tot
+            seg[n] = s
+            piece[n] = j
+            n += 1
+    return seg[:n].copy(), piece[:n].copy(), out[:n].copy()

@@ -1201,6 +1201,16 @@ def _apply_gate(faces, bary, num, den):
     """
     if not faces.size:
         return faces, bary
+    K = _compiled()
+    if K is not None:
+        N = _kernel_arg(num[faces])
+        D = N if den is None else _kernel_arg(den[faces])
+        seg, piece, b = K.gate_segments(_kernel_arg(bary), N, D, den is not None)
+        if not seg.size:
+            return np.zeros(0, dtype=np.int64), np.zeros((0, 2, 3))
+        f = faces[seg]
+        order = np.lexsort((seg, piece, f))  # as below: by face, then piece, then segment
+        return f[order], b[order]
     n0 = np.einsum("kc,kc->k", bary[:, 0], num[faces])
     n1 = np.einsum("kc,kc->k", bary[:, 1], num[faces])
     if den is None:

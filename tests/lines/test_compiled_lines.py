@@ -192,3 +192,28 @@ def test_isophotes_along_mesh_edges_are_kept_once():
         rows = np.sort(np.take_along_axis(fast.verts, np.argmax(fast.bary, axis=2), axis=1), axis=1)[both]
         assert len(np.unique(np.c_[rows, fast.types[both]], axis=0)) == both.sum()  # one copy each
     assert along > 0
+
+
+def test_gate_pieces_match_the_numpy_reference():
+    """Random segments, several per face and out of face order, gates with roots inside, at and outside the
+    segments, with and without a denominator."""
+    from meshlines import lines as L
+
+    rng = np.random.default_rng(11)
+    m, k = 40, 600
+    faces = rng.integers(0, m, k)
+    bary = rng.random((k, 2, 3))
+    bary[rng.random((k, 2, 3)) < 0.3] = 0.0
+    bary[:, :, 0] += 1e-3
+    bary /= bary.sum(axis=2, keepdims=True)
+    num = rng.standard_normal((m, 3))
+    den = rng.standard_normal((m, 3))
+    num[:5] = 0.0  # gates vanishing on whole faces
+    den[5:8] = 1.0
+    for d in (None, den):
+        fast = L._apply_gate(faces, bary, num, d)
+        with reference():
+            ref = L._apply_gate(faces, bary, num, d)
+        assert np.array_equal(fast[0], ref[0])
+        assert np.abs(fast[1] - ref[1]).max() <= 1e-15
+        assert fast[0].size > k // 4
