@@ -434,7 +434,16 @@ def gate_segments(bary, num, den, has_den):
         br[1] = _gate_root(n0, n1)
         br[2] = _gate_root(d0, d1)
         br[3] = 1.0
-        br.sort()  # NaN last, as np.sort
+        # sort the two roots between 0 and 1, NaN last (as np.sort): 0 and 1 already bound the finite ones
+        r1, r2 = br[1], br[2]
+        if r1 != r1 or (r2 == r2 and r2 < r1):
+            r1, r2 = r2, r1
+        if r1 != r1:  # both NaN
+            br[1], br[2], br[3] = 1.0, np.nan, np.nan
+        elif r2 != r2:  # one root
+            br[1], br[2], br[3] = r1, 1.0, np.nan
+        else:
+            br[1], br[2] = r1, r2
         for j in range(3):
             ua, ub = br[j], br[j + 1]
             if not (math.isfinite(ua) and math.isfinite(ub) and ub > ua):
