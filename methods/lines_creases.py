@@ -12,6 +12,7 @@ from meshlines.registry import Entry as _Entry
 __all__ = ["crease_lines", "dihedral_angles", "CreaseLines"]
 
 _KINDS = ("all", "convex", "concave")
+_CHUNK = 1 << 18  # edges per chunk of the dihedral angles (bounded temporaries, the same numbers)
 
 
 def dihedral_angles(mesh):
@@ -42,19 +43,22 @@ def dihedral_angles(mesh):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
     ef = mesh.edge_faces
     E = mesh.edges
-    inner = (ef >= 0).all(axis=1)
     N = mesh.face_normals
+    V, F = mesh.V, mesh.F
     angle = np.full(E.shape[0], np.nan)
     convex = np.zeros(E.shape[0], dtype=bool)
-    f0, f1 = ef[inner, 0], ef[inner, 1]
-    c = np.clip(np.einsum("ij,ij->i", N[f0], N[f1]), -1.0, 1.0)
-    angle[inner] = np.degrees(np.arccos(c))
-    # the vertex of f1 that is not on the edge
-    F1 = mesh.F[f1]
-    a, b = E[inner, 0], E[inner, 1]
-    opp = F1[np.arange(F1.shape[0]), np.argmax((F1 != a[:, None]) & (F1 != b[:, None]), axis=1)]
-    height = np.einsum("ij,ij->i", N[f0], mesh.V[opp] - mesh.V[a])
-    convex[inner] = height < 0
+    for s in range(0, E.shape[0], _CHUNK):  # in chunks of edges: the same numbers, bounded temporaries
+        efc, Ec = ef[s : s + _CHUNK], E[s : s + _CHUNK]
+        inner = (efc >= 0).all(axis=1)
+        f0, f1 = efc[inner, 0], efc[inner, 1]
+        c = np.clip(np.einsum("ij,ij->i", N[f0], N[f1]), -1.0, 1.0)
+        angle[s : s + _CHUNK][inner] = np.degrees(np.arccos(c))
+        # the vertex of f1 that is not on the edge
+        F1 = F[f1]
+        a, b = Ec[inner, 0], Ec[inner, 1]
+        opp = F1[np.arange(F1.shape[0]), np.argmax((F1 != a[:, None]) & (F1 != b[:, None]), axis=1)]
+        height = np.einsum("ij,ij->i", N[f0], V[opp] - V[a])
+        convex[s : s + _CHUNK][inner] = height < 0
     return angle, convex
 
 

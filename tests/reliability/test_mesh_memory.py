@@ -22,10 +22,12 @@ import pytest
 
 import meshlines.diffgeo as diffgeo_module
 import meshlines.mesh as mesh_module
+import meshlines.methods.lines_creases as creases_module
 import meshlines.methods.lines_ridges as ridges_module
 from meshlines import Mesh
 from meshlines.datasets_gen import polynomial_graph, torus
 from meshlines.diffgeo import DiffGeo
+from meshlines.methods.lines_creases import dihedral_angles
 from meshlines.methods.lines_ridges import ridge_fields, ridges_valleys
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
@@ -100,6 +102,8 @@ def _everything(V, F):
         "face_normals": m.face_normals,
         "corner_angles": m.corner_angles,
     }
+    angle, convex = dihedral_angles(Mesh(V, F))
+    out["dihedral_angles"], out["convex"] = angle, convex
     for i, a in enumerate(ridge_fields(Mesh(V, F), derivative="gradient")):
         out[f"ridge_fields_gradient_{i}"] = a
     for kw in ({}, {"threshold": 0.0, "boundary_rings": 0}):
@@ -113,7 +117,12 @@ def test_chunked_passes_give_the_numbers_of_one_pass(name, monkeypatch):
     V, F = _meshes()[name]
     monkeypatch.setattr(mesh_module, "_COMPILED_FACE_GEOMETRY", 1)  # the compiled face pass, in chunks
     whole = _everything(V, F)
-    for module, size in ((mesh_module, 1000), (ridges_module, 333), (diffgeo_module, 500)):
+    for module, size in (
+        (mesh_module, 1000),
+        (ridges_module, 333),
+        (diffgeo_module, 500),
+        (creases_module, 700),
+    ):
         monkeypatch.setattr(module, "_CHUNK", size)
     chunked = _everything(V, F)
     for key, value in whole.items():
