@@ -9,9 +9,13 @@ interpreter that only imported the command line (the fixed cost every row includ
 * ``info``: read the file, build and check the mesh, print the summary;
 * ``lines`` view-independent: ``--method ridges_valleys`` (curvature tensor and derivative);
 * ``lines`` view-dependent: ``--method contours --view 0.3,0.2,1`` (curvature-free, vertex normals);
-* ``smooth``: a closed Dijkstra loop through farthest-point picks around the tube, ``-t 0.1 -n 20``.
+* ``smooth``: a closed Dijkstra loop through farthest-point picks around the tube, ``-t 0.1 -n 20``;
+* ``lines --method crease_lines --param angle=5`` (face normals and dihedral angles only);
+* the drawing: ``lines bunny.off --method crease_lines --size 8192,8192 --svg`` (the real bunny from the shared
+  meshes folder, skipped when it is absent), whose target is a peak under 1 GB whatever the image size.
 
-Targets (issue "Reliability II"): ``info`` ≤ 0.15 GB and ``lines`` ≤ 0.35 GB per million faces.
+Targets (issue "Reliability II"): ``info`` ≤ 0.15 GB and ``lines`` ≤ 0.35 GB per million faces; the 8192²
+SVG under 1 GB.
 
 Run:  python benchmarks/bench_memory.py [--quick] [--keep DIR]
 """
@@ -119,6 +123,14 @@ def _picks(path, n=4):
     return out
 
 
+def _bunny():
+    """Path of the real bunny (``bunny.off`` in the shared meshes folder), or None when it is absent."""
+    from meshlines.datasets_gen.catalogue import real_mesh_catalogue
+
+    entry = {m.name: m for m in real_mesh_catalogue()}.get("bunny")
+    return entry.path if entry is not None and entry.exists else None
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a 6,400-face mesh (smoke run)")
@@ -152,6 +164,8 @@ def main(argv=None):
                                                  "--out", work / "c.json"]),
             ("smooth (closed loop, t 0.1, n 20)", ["smooth", mesh, "--curve", curve, "-t", "0.1", "-n", "20",
                                                    "--out", work / "s.json"]),
+            ("lines crease_lines (angle 5)", ["lines", mesh, "--method", "crease_lines", "--param", "angle=5",
+                                              "--out", work / "cr.json"]),
         ]  # fmt: skip
         print(f"mesh: bumpy torus, Loop-subdivided, {nv:,} vertices, {nf:,} faces ({os.path.getsize(mesh) / 1e6:.0f}"
               f" MB binary PLY, made in {t_make:.1f} s); raw V and F {raw / 1e6:.0f} MB; "
@@ -165,6 +179,20 @@ def main(argv=None):
             results[name] = {"rss": rss, "seconds": dt}
             print(f"{name:<42} {rss / 1e9:>11.3f} {rss / 1e9 / mf:>9.3f} {rss / raw:>10.1f} "
                   f"{(rss - base) / 1e9 / mf:>10.3f} GB/M {dt:>7.1f}")  # fmt: skip
+        bunny = None if args.quick else _bunny()
+        if args.quick:
+            print("8192x8192 SVG of bunny.off: not in --quick runs")
+        elif bunny is None:
+            print(
+                "8192x8192 SVG of bunny.off: skipped (../shared/meshes not found; set MESHLINES_SHARED_MESHES)"
+            )
+        else:
+            cmd = ["lines", bunny, "--method", "crease_lines", "--size", "8192,8192", "--svg", work / "b.svg"]
+            rss, dt = _run(cmd, work)
+            results["svg 8192x8192 crease_lines bunny.off"] = {"rss": rss, "seconds": dt}
+            print(
+                f"8192x8192 SVG of bunny.off (crease_lines): peak RSS {rss / 1e9:.3f} GB (target < 1 GB), {dt:.1f} s"
+            )
         print(json.dumps({"faces": nf, "vertices": nv, "import_rss": base, "rows": results}))
     finally:
         if tmp is not None:
