@@ -20,7 +20,11 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
 ``desired``
     ``"per_point"`` (default, spec Option A): κ_d,i = t·|κ⁰_i|, sum-preserving on split (κ_d/m each) and
     merge (sum). ``"length_weighted"`` (Option B): κ_d,i = t·(K0/L0)·ℓ_i with the dual length ℓ_i,
-    recomputed every iteration. ``"uniform"``: κ_d = t·K0/N0.
+    recomputed every iteration. ``"uniform"``: κ_d = t·K0/N0. ``"shrink"`` (a reading of "noise kinks go
+    first"): soft thresholding, κ_d,i = max(|κ⁰_i| − c, 0) with the c >= 0 for which Σ κ_d,i = t·K0, so small
+    turns get the target 0 and equal turns equal targets (on the clean zig-zag it equals ``per_point``); not
+    the default: on Table 1 it changes K'/K0 and d by less than the spread between surfaces
+    (``docs/reconstruction.md``, "Dynamics"). Runs in the reference engine.
 ``tau_mode``
     ``"curvature"`` (default): relocate only if |κ_i| > κ_d,i and |κ_i| − κ_d,i > τ·κ_d,i (for κ_d = 0:
     |κ_i| > 1e-9). ``"angle"``: compare the inner side angle with the desired angle φ_i, relocating only if it
@@ -33,12 +37,21 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     desired step times a fixed ``damping`` factor (default 0.07). ``"fixed"``: a fixed fraction ``damping``
     of the full move, but never past the desired point (λ = min(damping, λ_desired)), so that the step does
     not depend on t while a point is far above its target. ``"bounded"`` (default): the desired step, but a
-    relocation moves a point at most ``max_step`` (default 0.015) times the length of the edge it moves along
+    relocation moves a point at most ``max_step`` (default 0.0175) times the length of the edge it moves along
     (|Δs| ≤ max_step on an edge; λ·σ_w ≤ max_step on every spoke of a split). A move that lands on an edge
     end point and splits that vertex at once counts as two relocations (at most 2·max_step edge lengths);
-    fan merges (H3) are not steps and are not capped.
+    fan merges (H3) are not steps and are not capped (see ``fan_merge``). ``"bounded_full"``: the same cap,
+    but towards the full move (the unfolded straight line, λ = 1) instead of the desired point, so the step
+    does not depend on t until a point's τ test stops it (a reading of rows 2 and 3 of Table 1 being equal;
+    it changes nothing measurable there, ``docs/reconstruction.md``). Runs in the reference engine.
 
-    Why bounded with 0.015 and a safeguard tolerance of 5 % are the defaults (``docs/reconstruction.md``,
+    The cap is 0.0175 (default since the Table 1 dynamics study, ``docs/reconstruction.md``, "Dynamics"):
+    after 20 iterations t = 0 and t = 0.1 end at K'/K0 ≈ 0.36–0.37 as in the paper (0.37), where 0.015 ends
+    at 0.45–0.47; the n = 100 rows do not change beyond the surface-to-surface spread. 0.015 stays
+    reachable as ``max_step=0.015``.
+
+    Why the bounded step (then with the cap 0.015) and a safeguard tolerance of 5 % are the defaults
+    (``docs/reconstruction.md``,
     the ``calibration`` study, 8 surfaces per Table 1 row, score = mean squared log error to the paper over
     K0, K', K'/K0, d, d % and the n = 20 → 100 change): with the undamped desired step a zig-zag loses most
     of its curvature in 1–3 iterations (t = 0.5 ends at K'/K0 ≈ 0.31, paper 0.48); damping every step
@@ -60,8 +73,16 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     snapshot for all), then the moves are applied in index order, each only if it still keeps the adjacency
     invariant and passes the safeguard against the neighbours' already applied moves.
 ``target_band``
-    testAbortCriteria 2, "desired overall curvature reached": ``"tau"`` (default) stops once
-    K ≤ (1 + τ)·t·K0; ``"none"`` once K ≤ t·K0.
+    testAbortCriteria 2, "desired overall curvature reached": ``"none"`` (default) stops at the first
+    iteration with K ≤ t·K0; ``"tau"`` (the earlier default) once K ≤ (1 + τ)·t·K0. The paper's own numbers
+    choose ``"none"``: every t = 0.5 row of Table 1 ends below 0.5 (0.48, 0.48, 0.48, 0.47, 0.44), while the
+    band stops at 0.53–0.55 (``docs/reconstruction.md``, "Dynamics").
+``fan_merge``
+    ``"free"`` (default): the fan merge (H3) may replace a run of edge points by its vertex wherever that is
+    shorter. ``"bounded"``: with a bounded step only if every point of the run lies within ``max_step`` edge
+    lengths of the vertex, so no merge moves a point farther than one step (under parametric noise free
+    merges make jumps of ~4·10⁻² at t = 0.5; bounded merges remove them but stall the clean zig-zag at
+    K'/K0 ≈ 0.9 after 20 iterations, so not the default). Runs in the reference engine.
 ``straighten``
     ``"none"`` (default): the method as published. ``"sleeve"`` (an acceleration of ours, not in the paper):
     before each sweep, every run of free points with κ_d = 0 (all of them at t = 0) jumps to the shortest
@@ -173,13 +194,14 @@ _BISECT = 40
 _SLEEVE_PASSES = 200  # strip passes per iteration with straighten="sleeve"
 _HISTORY_CHUNK = 1024  # iterations per call of the compiled engine (the history is allocated per chunk)
 
-DESIRED = ("per_point", "length_weighted", "uniform")
+DESIRED = ("per_point", "length_weighted", "uniform", "shrink")
 TAU_MODES = ("curvature", "angle")
-STEPS = ("desired", "full", "damped", "fixed", "bounded")
+STEPS = ("desired", "full", "damped", "fixed", "bounded", "bounded_full")
 REGIONS = ("rollback", "freeze")
 ORDERS = ("sequential", "simultaneous")
 TARGET_BANDS = ("tau", "none")
 STRAIGHTEN = ("none", "sleeve")
+FAN_MERGES = ("free", "bounded")
 
 
 def _desired_crossing(P, Q, ell, s, s_end, kd):
@@ -218,6 +240,31 @@ def _desired_crossing(P, Q, ell, s, s_end, kd):
             if best is None or abs(u - s) < abs(best - s):
                 best = u
     return best
+
+
+def _shrunk_targets(kappa0, total):
+    """``desired="shrink"``: κ_d,i = max(|κ⁰_i| − c, 0) with the c >= 0 for which Σ κ_d,i = ``total``.
+
+    Soft thresholding of the initial curvatures: small turns (noise kinks) get the target 0, large turns keep
+    what is left of theirs; equal turns get equal targets (then it is ``per_point``). ``total`` >= Σ|κ⁰|
+    gives c = 0; ``total`` <= 0 gives all zeros.
+    """
+    a = [abs(float(k)) for k in kappa0]
+    s_all = sum(a)
+    if total >= s_all:
+        return a
+    if total <= 0.0:
+        return [0.0] * len(a)
+    srt = sorted(a, reverse=True)
+    acc = 0.0
+    c = 0.0
+    for k, v in enumerate(srt, start=1):
+        acc += v
+        c = (acc - total) / k
+        nxt = srt[k] if k < len(srt) else 0.0
+        if nxt <= c <= v:
+            break
+    return [max(v - c, 0.0) for v in a]
 
 
 class _CP:
@@ -359,15 +406,16 @@ class CurveSmoother:
         tau_mode: str = "curvature",
         step: str = "bounded",
         damping: float = 0.07,
-        max_step: float = 0.015,
+        max_step: float = 0.0175,
         region: str = "rollback",
         order: str = "sequential",
-        target_band: str = "tau",
+        target_band: str = "none",
         safeguard_tol: float = 0.05,
         growth_tol: float = 1e-3,
         lemma2_shortcut: bool = True,
         patience: int = 3,
         straighten: str = "none",
+        fan_merge: str = "free",
         pinned: str | Sequence[int] | None = None,
         callback: Callable[..., Any] | None = None,
     ) -> SmoothingResult:
@@ -388,7 +436,7 @@ class CurveSmoother:
             region, every point may go anywhere (use it with t = 0 and ``straighten="sleeve"`` to reach the
             geodesic; with a region the t = 0 result is the curve the region lets through, and
             :attr:`SmoothingResult.geodesic_gap` says how far that is from a geodesic).
-        desired, tau_mode, step, region, order, target_band : str
+        desired, tau_mode, step, region, order, target_band, fan_merge : str
             Reconstruction choices, see the module documentation.
         damping : float in (0, 1]
             Step factor for ``step="damped"`` and ``step="fixed"``.
@@ -447,6 +495,7 @@ class CurveSmoother:
             raise TypeError(f"lemma2_shortcut: expected a bool, got {type(lemma2_shortcut).__name__}")
         patience = check_int(patience, name="patience", minimum=1)
         straighten = check_choice(straighten, STRAIGHTEN, name="straighten")
+        fan_merge = check_choice(fan_merge, FAN_MERGES, name="fan_merge")
         curve = curve_on_mesh(m, curve, closed=closed)
         pinned = _check_pinned(pinned, curve)
         params = dict(
@@ -467,6 +516,7 @@ class CurveSmoother:
             patience=patience,
             lemma2_shortcut=lemma2_shortcut,
             straighten=straighten,
+            fan_merge=fan_merge,
             pinned=pinned,
         )
         if callback is not None and not callable(callback):
@@ -700,6 +750,10 @@ class _Run:
         if mode == "per_point":
             for cp, k in zip(pts, kappa0):
                 cp.kd = t * k
+        elif mode == "shrink":
+            kd = _shrunk_targets([0.0 if cp.fixed else k for cp, k in zip(pts, kappa0)], t * self.K0)
+            for cp, k in zip(pts, kd):
+                cp.kd = k
         elif mode == "uniform":
             n_free = sum(1 for cp in pts if not cp.fixed) or 1
             for cp in pts:
@@ -715,7 +769,7 @@ class _Run:
                 a = X[i - 1] if (i > 0 or self.closed) else X[i]
                 b = X[(i + 1) % n] if (i < n - 1 or self.closed) else X[i]
                 cp.kd = dens * 0.5 * (np.linalg.norm(X[i] - a) + np.linalg.norm(b - X[i]))
-        if mode == "per_point" and kappa0 is None:
+        if mode in ("per_point", "shrink") and kappa0 is None:
             raise RuntimeError("per-point desired curvature needs the initial curvatures")
 
     # --------------------------------------------------------------------------------------------
@@ -1386,7 +1440,7 @@ class _Run:
 
         kd = cp.kd
         step = self.p["step"]
-        if step == "full" or kd <= 0.0 or kap(s_end) >= kd:
+        if step in ("full", "bounded_full") or kd <= 0.0 or kap(s_end) >= kd:
             s_star = s_end
         else:
             s_star = _desired_crossing(P, Q, ell, s, s_end, kd)
@@ -1404,7 +1458,7 @@ class _Run:
             lam = self.p["damping"]
         elif step == "fixed" and abs(s_star - s) > self.p["damping"] * abs(s_end - s):
             lam = self.p["damping"] * abs(s_end - s) / abs(s_star - s)  # damping·(full move), not past s*
-        elif step == "bounded" and abs(s_star - s) > self.p["max_step"]:
+        elif step in ("bounded", "bounded_full") and abs(s_star - s) > self.p["max_step"]:
             lam = self.p["max_step"] / abs(s_star - s)  # |Δs| <= max_step, i.e. at most max_step·ℓ
         for _ in range(11):
             s_new = s + lam * (s_star - s)
@@ -1564,7 +1618,7 @@ class _Run:
             return sum(abs(turning_angle_2d(P[k - 1], P[k], P[k + 1])) for k in range(1, len(P) - 1))
 
         step = self.p["step"]
-        if step == "full" or kd <= 0.0:
+        if step in ("full", "bounded_full") or kd <= 0.0:
             lam = 1.0
         else:
             if chain_turning(1.0) >= kd:
@@ -1582,7 +1636,7 @@ class _Run:
             lam *= self.p["damping"]
         elif step == "fixed":
             lam = min(lam, self.p["damping"])  # damping·(straight crossing), not past the desired chain
-        elif step == "bounded":
+        elif step in ("bounded", "bounded_full"):
             # the chain point on spoke (v, w) lies λ·σ_w·|vw| from v: cap λ·σ_w at max_step
             top = max(sig) if sig else 0.0
             if top > 0:
@@ -1734,9 +1788,26 @@ class _Run:
                 via_v = math.dist(self.VL[v], chain_pos[0]) + math.dist(chain_pos[-1], self.VL[v])
                 if via_v >= run_len:
                     continue
+                if self.p.get("fan_merge", "free") == "bounded" and not self._merge_within_step(run, v):
+                    continue
                 if self.replace_via_vertex(run[0], run[-1], v) is not None:
                     break
             i += 1
+
+    def _merge_within_step(self, run, v):
+        """``fan_merge="bounded"``: every point of the run lies within ``max_step`` edge lengths of v, so the
+        merge moves no point farther than one capped step (the step rules other than the bounded ones: always
+        True)."""
+        if self.p["step"] not in ("bounded", "bounded_full"):
+            return True
+        xv = self.VL[v]
+        for k in run:
+            sp = self.pts[k].sp
+            a, b = sp.verts
+            ell = math.dist(self.VL[a], self.VL[b])
+            if math.dist(self.xyz(sp), xv) > self.p["max_step"] * ell * (1 + 1e-12):
+                return False
+        return True
 
     def _range_abs(self, lo, hi):
         """Σ|κ| over curve indices lo..hi (inclusive; wrapped for closed curves, clipped for open ones)."""
@@ -1869,6 +1940,10 @@ class _CompiledRun:
     def supports(curve, params):
         """The sequential sweep on vertex and edge points in canonical form (everything the method creates)."""
         if params["order"] != "sequential" or params.get("straighten", "none") != "none":
+            return False
+        if params["step"] not in _sweep.STEP_CODES or params["desired"] not in _sweep.DESIRED_CODES:
+            return False  # options the engine does not implement run in the reference
+        if params.get("fan_merge", "free") != "free":
             return False
         for sp in curve.points:
             if sp.kind == VERTEX:
@@ -2042,13 +2117,14 @@ class Lawonn2014(_SolverEntry):
         tau_mode="curvature",
         step="bounded",
         damping=0.07,
-        max_step=0.015,
+        max_step=0.0175,
         region="rollback",
         order="sequential",
-        target_band="tau",
+        target_band="none",
         growth_tol=1e-3,
         safeguard_tol=0.05,
         patience=3,
         lemma2_shortcut=True,
         straighten="none",
+        fan_merge="free",
     )
