@@ -162,7 +162,9 @@ def reference(on=True):
 def kernel(mesh):
     cold(mesh)
     geo = DiffGeo(mesh)
-    _ = geo.vertex_areas, geo.principal, geo.derivative_tensor
+    # principal first: the normal correction computes the corner angles once (the Mesh no longer keeps them)
+    # and the Voronoi areas from them; asking for the areas first would compute the angles twice
+    _ = geo.principal, geo.vertex_areas, geo.derivative_tensor
     return geo
 
 
@@ -354,7 +356,9 @@ def near_50k_rows(repeats=7, rounds=3, variants=CPP_VARIANTS):
     """Kernel (default corrected normals) vs the C++ reference on :func:`near_50k_meshes`, in ``rounds``
     alternating rounds of ``repeats`` runs each (ours, then every C++ build), so that both sides see the same
     load; medians of wall-clock and of CPU time (``time.thread_time`` here, ``std::clock`` in the C++).
-    Ratios are ours / C++ for the kernel without the per-face normals, areas and angles on both sides."""
+    Ratios are ours / C++ for the kernel without the per-face normals, areas and angles on both sides (ours
+    computes the corner angles inside the kernel since the Mesh stopped caching them), and on the
+    "from V, F" rows for everything from the vertex and face arrays, the face pass included on both sides."""
     meshes = near_50k_meshes()
     if not meshes:
         return ["../shared/meshes not found (set MESHLINES_SHARED_MESHES)"]
@@ -375,26 +379,39 @@ def near_50k_rows(repeats=7, rounds=3, variants=CPP_VARIANTS):
     ]
     for label, mesh in meshes:
         kernel(mesh)  # compiled kernels loaded outside the timings
-        ours_w, ours_c = [], []
+        ours_w, ours_c, fg_w, fg_c = [], [], [], []
         cw = {f: [] for f in exes}
         cc = {f: [] for f in exes}
+        tw = {f: [] for f in exes}
+        tc = {f: [] for f in exes}
         for _ in range(rounds):
             w, c = _cpu_medians(lambda mesh=mesh: kernel(mesh), repeats)
             ours_w += w
             ours_c += c
+            w, c = _cpu_medians(lambda mesh=mesh: kernel_with_face_geometry(mesh), repeats)
+            fg_w += w
+            fg_c += c
             for flags, exe in exes.items():
                 info, _ = cpp.run(exe, mesh.V, mesh.F, repeats=repeats)
                 cw[flags] += [t - f for t, f in zip(info["times"], info["phases"]["face_geometry"])]
                 cc[flags] += [t - f for t, f in zip(info["cpu_times"], info["cpu_face_geometry"])]
-        mw, mc = statistics.median(ours_w), statistics.median(ours_c)
+                tw[flags] += info["times"]
+                tc[flags] += info["cpu_times"]
+        med = statistics.median
+        mw, mc, fw, fc = med(ours_w), med(ours_c), med(fg_w), med(fg_c)
         name = f"{label} ({mesh.n_faces:,} f.)"
         if not exes:
             lines.append(f"{name:<30}{'no C++ compiler':<30}{1e3 * mw:>10.1f}")
         for flags in exes:
-            w, c = statistics.median(cw[flags]), statistics.median(cc[flags])
+            w, c = med(cw[flags]), med(cc[flags])
             lines.append(
                 f"{name:<30}{' '.join(flags):<30}{1e3 * mw:>10.1f}{1e3 * w:>10.1f}{mw / w:>7.2f}"
                 f"{1e3 * mc:>10.1f}{1e3 * c:>10.1f}{mc / c:>7.2f}"
+            )
+            w, c = med(tw[flags]), med(tc[flags])
+            lines.append(
+                f"{'':<30}{'  from V, F (+ face pass)':<30}{1e3 * fw:>10.1f}{1e3 * w:>10.1f}{fw / w:>7.2f}"
+                f"{1e3 * fc:>10.1f}{1e3 * c:>10.1f}{fc / c:>7.2f}"
             )
             name = ""
     return lines

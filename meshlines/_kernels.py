@@ -221,25 +221,43 @@ def tangent_frames(N):
 
 
 @njit(**_JIT)
+def _corner_angle(V, F, f, k):
+    """Interior angle of face ``f`` at corner ``k``, ``atan2(|u × w|, u·w)`` for its edge vectors ``u, w``,
+    with the sums of ``Mesh.corner_angles`` (``(x² + y²) + z²`` and ``(x + z) + y``; libm's atan2, as numpy's)."""
+    p, q, r = F[f, k], F[f, (k + 1) % 3], F[f, (k + 2) % 3]
+    ux, uy, uz = V[q, 0] - V[p, 0], V[q, 1] - V[p, 1], V[q, 2] - V[p, 2]
+    wx, wy, wz = V[r, 0] - V[p, 0], V[r, 1] - V[p, 1], V[r, 2] - V[p, 2]
+    cx, cy, cz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), (ux * wx + uz * wz) + uy * wy)
+
+
+@njit(**_JIT)
 def voronoi_areas(V, F, ang, area, n):
-    """Mixed Voronoi corner areas (m, 3), vertex areas (n,) and corner weights (m, 3) (Meyer et al.)."""
+    """Mixed Voronoi corner areas (m, 3), vertex areas (n,) and corner weights (m, 3) (Meyer et al.).
+
+    ``ang``: the (m, 3) corner angles, or an empty (0, 3) array to compute them here, face by face
+    (:func:`_corner_angle`, the same numbers as ``Mesh.corner_angles``) without an (m, 3) array."""
     m = F.shape[0]
     CA = np.empty((m, 3))
     acc = np.zeros((n, 3, 1))
     half_pi = np.pi / 2
     l2 = np.empty(3)
     cot = np.empty(3)
+    a3 = np.empty(3)
+    inline = ang.shape[0] == 0
     for f in range(m):
-        obtuse = ang[f, 0] > half_pi or ang[f, 1] > half_pi or ang[f, 2] > half_pi
+        for k in range(3):
+            a3[k] = _corner_angle(V, F, f, k) if inline else ang[f, k]
+        obtuse = a3[0] > half_pi or a3[1] > half_pi or a3[2] > half_pi
         if obtuse:
             for k in range(3):
-                CA[f, k] = area[f] / 2 if ang[f, k] > half_pi else area[f] / 4
+                CA[f, k] = area[f] / 2 if a3[k] > half_pi else area[f] / 4
         else:
             for k in range(3):
                 a, b = F[f, (k + 1) % 3], F[f, (k + 2) % 3]
                 dx, dy, dz = V[b, 0] - V[a, 0], V[b, 1] - V[a, 1], V[b, 2] - V[a, 2]
                 l2[k] = _dot3(dx, dy, dz, dx, dy, dz)
-                c = math.cos(ang[f, k]) / math.sin(ang[f, k])
+                c = math.cos(a3[k]) / math.sin(a3[k])
                 cot[k] = c if math.isfinite(c) else 0.0
             for k in range(3):
                 j, i = (k + 1) % 3, (k + 2) % 3
@@ -363,8 +381,10 @@ def principal_frame(II, U, W, N):
 @njit(**_JIT)
 def corrected_normals(V, F, Nf, ang, N1, U1, V1, II1):
     """One second-order correction of the normals ``N1`` (frames ``U1, V1``, tensor ``II1``), see
-    :class:`meshlines.diffgeo.DiffGeo`; keeps ``N1`` where the correction is undefined."""
+    :class:`meshlines.diffgeo.DiffGeo`; keeps ``N1`` where the correction is undefined. ``ang``: the corner
+    angles (the weights), or an empty (0, 3) array to compute them here (as :func:`voronoi_areas`)."""
     n = N1.shape[0]
+    inline = ang.shape[0] == 0
     acc = np.zeros((n, 3, 3))
     for f in range(F.shape[0]):
         for k in range(3):
@@ -393,7 +413,7 @@ def corrected_normals(V, F, Nf, ang, N1, U1, V1, II1):
             ez = Nf[f, 2] + gx * uz + gy * vz
             nrm = math.sqrt(ex * ex + ey * ey + ez * ez)
             if nrm > _EPS:
-                s = ang[f, k]
+                s = _corner_angle(V, F, f, k) if inline else ang[f, k]
                 acc[i, k, 0] += ex / nrm * s
                 acc[i, k, 1] += ey / nrm * s
                 acc[i, k, 2] += ez / nrm * s

@@ -352,6 +352,13 @@ def _arg(a):
     return a
 
 
+def _angles_arg(mesh):
+    """The mesh's corner angles if it keeps them, else an empty (0, 3) array: the compiled areas and normal
+    correction then compute each face's angles themselves (the same numbers, no (m, 3) array)."""
+    ca = mesh.__dict__.get("corner_angles")
+    return _arg(ca if ca is not None else np.empty((0, 3)))
+
+
 def _mesh_cached(fn):
     """Like ``cached_property``, but stored in ``mesh._cache`` so that every :class:`DiffGeo` of a mesh (any
     normal weighting) shares quantities that depend on the vertex positions only."""
@@ -502,8 +509,8 @@ class DiffGeo:
         K = _compiled()
         m = self.mesh
         V, F, Nf, n = _arg(m.V), _arg(m.F), _arg(m.face_normals), m.n_vertices
-        # the corner angles once, for the areas and the correction, not kept on the mesh unless it has them
-        ang = _arg(m._corner_angles())
+        # the corner angles: the mesh's if it keeps them, else computed face by face inside the kernels
+        ang = _angles_arg(m)
         W = m._cache.get("diffgeo.corner_weights")
         if W is None:
             W = self._voronoi_compiled(ang)[2]
@@ -535,7 +542,7 @@ class DiffGeo:
         curvature needs the weights alone: 24 bytes a face less). ``ang``: the corner angles, if at hand."""
         m = self.mesh
         if ang is None:
-            ang = _arg(m._corner_angles())
+            ang = _angles_arg(m)
         CA, A, W = _compiled().voronoi_areas(_arg(m.V), _arg(m.F), ang, _arg(m.face_areas), m.n_vertices)
         cache = m._cache
         cache.setdefault("diffgeo.vertex_areas", _ro(A))

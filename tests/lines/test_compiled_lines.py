@@ -217,3 +217,26 @@ def test_gate_pieces_match_the_numpy_reference():
         assert np.array_equal(fast[0], ref[0])
         assert np.abs(fast[1] - ref[1]).max() <= 1e-15
         assert fast[0].size > k // 4
+
+
+def test_kernel_angles_computed_inline_equal_the_mesh_angles(bumpy_torus):
+    """The compiled areas and normal correction give the same numbers whether they read the mesh's corner
+    angles or compute them face by face."""
+    from meshlines import _kernels as K
+    from meshlines.diffgeo import _arg
+
+    m = _fresh(bumpy_torus)
+    geo = DiffGeo(m, normals="max")
+    V, F, Nf, A = _arg(m.V), _arg(m.F), _arg(m.face_normals), _arg(m.face_areas)
+    none = _arg(np.empty((0, 3)))
+    ang = _arg(m.corner_angles)
+    for a, b in zip(
+        K.voronoi_areas(V, F, ang, A, m.n_vertices), K.voronoi_areas(V, F, none, A, m.n_vertices)
+    ):
+        assert np.array_equal(a, b)
+    N1 = _arg(geo.normals)
+    u, v = (_arg(x) for x in geo.frames)
+    II = _arg(geo.curvature_tensor)
+    assert np.array_equal(
+        K.corrected_normals(V, F, Nf, ang, N1, u, v, II), K.corrected_normals(V, F, Nf, none, N1, u, v, II)
+    )
