@@ -509,8 +509,8 @@ class DiffGeo:
         K = _compiled()
         m = self.mesh
         V, F, Nf, n = _arg(m.V), _arg(m.F), _arg(m.face_normals), m.n_vertices
-        # the corner angles: the mesh's if it keeps them, else computed face by face inside the kernels
-        ang = _angles_arg(m)
+        # the corner angles once, for the areas and the correction, not kept on the mesh unless it has them
+        ang = _arg(m._corner_angles())
         W = m._cache.get("diffgeo.corner_weights")
         if W is None:
             W = self._voronoi_compiled(ang)[2]
