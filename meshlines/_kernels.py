@@ -30,6 +30,7 @@ __all__ = [
     "face_geometry",
     "vertex_normals",
     "tangent_frames",
+    "corner_angles",
     "voronoi_areas",
     "curvature_tensor",
     "principal_frame",
@@ -229,6 +230,18 @@ def _corner_angle(V, F, f, k):
     wx, wy, wz = V[r, 0] - V[p, 0], V[r, 1] - V[p, 1], V[r, 2] - V[p, 2]
     cx, cy, cz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
     return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), (ux * wx + uz * wz) + uy * wy)
+
+
+@njit(**_JIT)
+def corner_angles(V, F):
+    """(m, 3) interior corner angles, :func:`_corner_angle` of every corner (``Mesh.corner_angles``'s
+    numbers)."""
+    m = F.shape[0]
+    out = np.empty((m, 3))
+    for f in range(m):
+        for k in range(3):
+            out[f, k] = _corner_angle(V, F, f, k)
+    return out
 
 
 @njit(**_JIT)

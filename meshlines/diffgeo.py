@@ -510,7 +510,8 @@ class DiffGeo:
         m = self.mesh
         V, F, Nf, n = _arg(m.V), _arg(m.F), _arg(m.face_normals), m.n_vertices
         # the corner angles once, for the areas and the correction, not kept on the mesh unless it has them
-        ang = _arg(m._corner_angles())
+        ca = m.__dict__.get("corner_angles")
+        ang = _arg(ca if ca is not None else K.corner_angles(V, F))
         W = m._cache.get("diffgeo.corner_weights")
         if W is None:
             W = self._voronoi_compiled(ang)[2]

@@ -240,3 +240,10 @@ def test_kernel_angles_computed_inline_equal_the_mesh_angles(bumpy_torus):
     assert np.array_equal(
         K.corrected_normals(V, F, Nf, ang, N1, u, v, II), K.corrected_normals(V, F, Nf, none, N1, u, v, II)
     )
+
+
+def test_compiled_corner_angles_equal_the_mesh_angles(bumpy_torus):
+    from meshlines import _kernels as K
+
+    m = _fresh(bumpy_torus)
+    assert np.array_equal(K.corner_angles(m.V, m.F), m.corner_angles)
