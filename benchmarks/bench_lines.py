@@ -358,7 +358,8 @@ def near_50k_rows(repeats=7, rounds=3, variants=CPP_VARIANTS):
     load; medians of wall-clock and of CPU time (``time.thread_time`` here, ``std::clock`` in the C++).
     Ratios are ours / C++ for the kernel without the per-face normals, areas and angles on both sides (ours
     computes the corner angles inside the kernel since the Mesh stopped caching them), and on the
-    "from V, F" rows for everything from the vertex and face arrays, the face pass included on both sides."""
+    "from V, F" rows for everything from the vertex and face arrays, the face pass included on both sides.
+    The last column is the ratio of the fastest runs' CPU times (the least disturbed by other load)."""
     meshes = near_50k_meshes()
     if not meshes:
         return ["../shared/meshes not found (set MESHLINES_SHARED_MESHES)"]
@@ -375,7 +376,7 @@ def near_50k_rows(repeats=7, rounds=3, variants=CPP_VARIANTS):
         f"kernel (corrected normals, areas, curvature, derivative) vs {CPP_LABEL}; {rounds} rounds x "
         f"{repeats} runs, medians; ratios ours/C++ without the face pass",
         f"{'mesh':<30}{'build':<30}{'ours wall':>10}{'C++ wall':>10}{'ratio':>7}{'ours CPU':>10}{'C++ CPU':>10}"
-        f"{'ratio':>7}",
+        f"{'ratio':>7}{'CPU min ratio':>15}",
     ]
     for label, mesh in meshes:
         kernel(mesh)  # compiled kernels loaded outside the timings
@@ -406,12 +407,12 @@ def near_50k_rows(repeats=7, rounds=3, variants=CPP_VARIANTS):
             w, c = med(cw[flags]), med(cc[flags])
             lines.append(
                 f"{name:<30}{' '.join(flags):<30}{1e3 * mw:>10.1f}{1e3 * w:>10.1f}{mw / w:>7.2f}"
-                f"{1e3 * mc:>10.1f}{1e3 * c:>10.1f}{mc / c:>7.2f}"
+                f"{1e3 * mc:>10.1f}{1e3 * c:>10.1f}{mc / c:>7.2f}{min(ours_c) / min(cc[flags]):>15.2f}"
             )
             w, c = med(tw[flags]), med(tc[flags])
             lines.append(
                 f"{'':<30}{'  from V, F (+ face pass)':<30}{1e3 * fw:>10.1f}{1e3 * w:>10.1f}{fw / w:>7.2f}"
-                f"{1e3 * fc:>10.1f}{1e3 * c:>10.1f}{fc / c:>7.2f}"
+                f"{1e3 * fc:>10.1f}{1e3 * c:>10.1f}{fc / c:>7.2f}{min(fg_c) / min(tc[flags]):>15.2f}"
             )
             name = ""
     return lines
