@@ -48,7 +48,10 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     The cap is 0.0175 (default since the Table 1 dynamics study, ``docs/reconstruction.md``, "Dynamics"):
     after 20 iterations t = 0 and t = 0.1 end at K'/K0 ≈ 0.36–0.37 as in the paper (0.37), where 0.015 ends
     at 0.45–0.47; the n = 100 rows do not change beyond the surface-to-surface spread. 0.015 stays
-    reachable as ``max_step=0.015``.
+    reachable as ``max_step=0.015``. ``full_below`` (default 0: off; a reading of "small kinks get a full
+    step"): with a bounded step, a move whose whole desired displacement is at most ``full_below`` edge
+    lengths is taken in one step, uncapped; not the default (0.15 makes t = 0.5 overshoot to K'/K0 ≈ 0.32 on
+    clean surfaces and does not lower d under noise). Runs in the reference engine.
 
     Why the bounded step (then with the cap 0.015) and a safeguard tolerance of 5 % are the defaults
     (``docs/reconstruction.md``,
@@ -416,6 +419,7 @@ class CurveSmoother:
         patience: int = 3,
         straighten: str = "none",
         fan_merge: str = "free",
+        full_below: float = 0.0,
         pinned: str | Sequence[int] | None = None,
         callback: Callable[..., Any] | None = None,
     ) -> SmoothingResult:
@@ -443,6 +447,9 @@ class CurveSmoother:
         max_step : float in (0, 1]
             Step cap for ``step="bounded"``: per relocation a point moves at most ``max_step`` times the
             length of the edge it moves along.
+        full_below : float in [0, 1]
+            With a bounded step, moves whose desired displacement is at most this many edge lengths are not
+            capped (0, the default: every move is capped).
         safeguard_tol : float >= 0
             Relative tolerance of the per-move monotonicity safeguard (on the local sum of |κ|).
         growth_tol : float >= 0
@@ -496,6 +503,7 @@ class CurveSmoother:
         patience = check_int(patience, name="patience", minimum=1)
         straighten = check_choice(straighten, STRAIGHTEN, name="straighten")
         fan_merge = check_choice(fan_merge, FAN_MERGES, name="fan_merge")
+        full_below = check_in_range(full_below, 0.0, 1.0, name="full_below")
         curve = curve_on_mesh(m, curve, closed=closed)
         pinned = _check_pinned(pinned, curve)
         params = dict(
@@ -517,6 +525,7 @@ class CurveSmoother:
             lemma2_shortcut=lemma2_shortcut,
             straighten=straighten,
             fan_merge=fan_merge,
+            full_below=full_below,
             pinned=pinned,
         )
         if callback is not None and not callable(callback):
@@ -1458,7 +1467,11 @@ class _Run:
             lam = self.p["damping"]
         elif step == "fixed" and abs(s_star - s) > self.p["damping"] * abs(s_end - s):
             lam = self.p["damping"] * abs(s_end - s) / abs(s_star - s)  # damping·(full move), not past s*
-        elif step in ("bounded", "bounded_full") and abs(s_star - s) > self.p["max_step"]:
+        elif (
+            step in ("bounded", "bounded_full")
+            and abs(s_star - s) > self.p["max_step"]
+            and abs(s_star - s) > self.p.get("full_below", 0.0)
+        ):
             lam = self.p["max_step"] / abs(s_star - s)  # |Δs| <= max_step, i.e. at most max_step·ℓ
         for _ in range(11):
             s_new = s + lam * (s_star - s)
@@ -1639,7 +1652,7 @@ class _Run:
         elif step in ("bounded", "bounded_full"):
             # the chain point on spoke (v, w) lies λ·σ_w·|vw| from v: cap λ·σ_w at max_step
             top = max(sig) if sig else 0.0
-            if top > 0:
+            if top > 0 and lam * top > self.p.get("full_below", 0.0):
                 lam = min(lam, self.p["max_step"] / top)
         for _ in range(5):
             chain = []
@@ -1943,7 +1956,7 @@ class _CompiledRun:
             return False
         if params["step"] not in _sweep.STEP_CODES or params["desired"] not in _sweep.DESIRED_CODES:
             return False  # options the engine does not implement run in the reference
-        if params.get("fan_merge", "free") != "free":
+        if params.get("fan_merge", "free") != "free" or params.get("full_below", 0.0) != 0.0:
             return False
         for sp in curve.points:
             if sp.kind == VERTEX:
@@ -2127,4 +2140,5 @@ class Lawonn2014(_SolverEntry):
         lemma2_shortcut=True,
         straighten="none",
         fan_merge="free",
+        full_below=0.0,
     )

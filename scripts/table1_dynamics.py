@@ -58,6 +58,8 @@ CANDIDATES = {
     "shrink": dict(desired="shrink"),
     "shrink-none": dict(desired="shrink", target_band="none"),
     "shrink-bfull-none": dict(desired="shrink", step="bounded_full", target_band="none"),
+    "fb": dict(target_band="none", max_step=0.0175, full_below=0.15),
+    "fb-shrink": dict(target_band="none", max_step=0.0175, full_below=0.15, desired="shrink"),
     "fm": dict(fan_merge="bounded"),
     "fm-none": dict(fan_merge="bounded", target_band="none"),
     "fm-shrink": dict(fan_merge="bounded", desired="shrink"),
