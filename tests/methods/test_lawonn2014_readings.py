@@ -82,7 +82,12 @@ def test_full_below_one_is_the_desired_step(table1_case):
 def test_new_readings_run_in_the_reference_engine(table1_case):
     """The engine hands the readings it does not implement to the reference, with identical results."""
     mesh, curve = table1_case
-    for opt in (dict(step="bounded_full"), dict(desired="shrink"), dict(fan_merge="bounded"), dict(full_below=0.1)):
+    for opt in (
+        dict(step="bounded_full"),
+        dict(desired="shrink"),
+        dict(fan_merge="bounded"),
+        dict(full_below=0.1),
+    ):
         solver = CurveSmoother(mesh)
         res = solver.smooth(curve, t=0.5, iterations=20, **opt)
         assert solver._last_engine == "fallback", opt
