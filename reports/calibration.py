@@ -98,7 +98,11 @@ DEFAULT_WEIGHTS = {c: 1.0 for c in SCORE_COLUMNS}
 _TABLE1_DATASET_KEYS = ("delta", "parametric_noise", "geometric_noise", "gamma_p", "gamma_g")
 _RUN_KEYS = ("t", "iterations", "max_iter")
 #: Method parameters that only matter for some step rules.
-_STEP_PARAMS = {"damping": ("damped", "fixed"), "max_step": ("bounded",)}
+_STEP_PARAMS = {
+    "damping": ("damped", "fixed"),
+    "max_step": ("bounded", "bounded_full"),
+    "full_below": ("bounded", "bounded_full"),
+}
 _CLEAN_ROWS = (1, 2, 3, 4, 5, 6)
 
 
@@ -184,7 +188,7 @@ def variant_of(row, *, defaults=None):
         sp = [
             f"{p}={_fmt_value(mp.get(p, defaults.get(p)))}"
             for p, steps in _STEP_PARAMS.items()
-            if step in steps and (p in mp or p in defaults)
+            if step in steps and (p in mp or p in defaults) and not (p == "full_below" and not mp.get(p))
         ]
         parts.append(f"{step}({', '.join(sp)})" if sp else str(step))
     for k in sorted(mp):
@@ -358,6 +362,16 @@ def score_table1(t1, *, rows=None, weights=None, floors=None):
         "n_outside": n_outside,
         "cells": cells,
     }
+
+
+def _scorecard_count(t1, rows):
+    """(rows passing all three scorecard tolerances, rows judged) among the Table 1 rows ``rows`` of ``t1``."""
+    from .table1_score import table1_verdicts
+
+    wanted = {int(r) for r in rows}
+    recs = [r for r in getattr(t1, "rows", t1) if int(r["row"]) in wanted and (r.get("n") or 0) > 0]
+    verdicts = table1_verdicts(recs) if recs else []
+    return sum(v["pass_all"] is True for v in verdicts), len(verdicts)
 
 
 def _rows_text(nums):
@@ -555,12 +569,15 @@ def rank_variants(
         s = score_table1(t1, rows=wanted, weights=weights, floors=floors)
         if not s["rows"]:
             continue
+        n_pass, n_rows = _scorecard_count(t1, s["rows"])
         rec = {
             "variant": label,
             "default": _is_default(v["config"], defaults),
             "rows": _rows_text(s["rows"]),
             "n_trials": len(v["rows"]),
             "score": s["score"],
+            "n_pass": n_pass,
+            "scorecard": f"{n_pass}/{n_rows}",
             "n_outside": s["n_outside"],
             "n_cells": sum(s["n_cells"].values()),
             "config": json.dumps(v["config"], sort_keys=True, default=str),
@@ -576,7 +593,7 @@ def rank_variants(
     out.sort(key=lambda r: (math.isnan(r[sort_by]), r[sort_by], r["score"]))
     for i, r in enumerate(out, start=1):
         r["rank"] = i
-    columns = ["rank", "variant", "default", "rows", "n_trials", "score"]
+    columns = ["rank", "variant", "default", "rows", "n_trials", "score", "n_pass", "scorecard"]
     if bootstrap and out:
         columns += ["score_lo", "score_hi", "p_best"]
     columns += [f"term_{c}" for c in SCORE_COLUMNS] + ["n_outside", "n_cells", "config", "protocol"]
@@ -600,6 +617,7 @@ def rank_variants(
             {"label": "score 95 % (bootstrap)", "mean": "score", "ci": ("score_lo", "score_hi"), "digits": 3},
             {"label": "P(best)", "key": "p_best", "digits": 2},
         ]
+    display += [{"label": "rows pass", "key": "scorecard"}]
     display += [{"label": short[c], "key": f"term_{c}", "digits": 3} for c in SCORE_COLUMNS]
     display += [{"label": "cells *", "key": "n_outside"}, {"label": "cells", "key": "n_cells"}]
     scope = "each variant's rows" if wanted is None else f"Table 1 rows {_rows_text(wanted)}"
@@ -618,7 +636,9 @@ def rank_variants(
         caption=(
             "score = weighted mean over the columns of the mean squared error ln(max(ours, floor)/max(paper, "
             "floor)); column terms beside it (K0, K', K'/K0, d·10², d % without the t = 0 rows, and the "
-            "n = 20 → 100 change of K'/K0 and d, as a linear relative error); 'cells *': scored cells whose "
+            "n = 20 → 100 change of K'/K0 and d, as a linear relative error); 'rows pass': scored Table 1 "
+            "rows that pass the scorecard (K'/K0 within ±0.05, d within a factor 1.5, K0 within 5 %, "
+            ":mod:`meshlines.reports.table1_score`); 'cells *': scored cells whose "
             f"paper value lies outside our {100 * confidence:g} % interval; 'default': the method "
             "configuration equals the current lawonn2014 defaults." + boot
         ),
