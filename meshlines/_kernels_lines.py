@@ -330,6 +330,14 @@ def _level_face(F, f, c, face, S, cross, lam, r):
 
 
 @njit(**_JIT)
+def _grow_int(a, n, cap):
+    """A new int64 array of length ``cap`` holding ``a[:n]``."""
+    b = np.empty(cap, dtype=np.int64)
+    b[:n] = a[:n]
+    return b
+
+
+@njit(**_JIT)
 def level_segments(F, f, c, i0, count):
     """Zero sets of ``f − c[l]`` (``f`` per vertex) for the levels ``l = i0[face] + r``, ``r < count[face]``,
     of every face, as ``lines.zero_crossings`` on the per-corner values ``f[F] − c[l]`` finds them in pass
@@ -346,10 +354,11 @@ def level_segments(F, f, c, i0, count):
         total += count[face]
         if count[face] > maxc:
             maxc = count[face]
-    faces = np.empty(3 * total, dtype=np.int64)
-    bary = np.empty((3 * total, 2, 3))
-    levels = np.empty(3 * total, dtype=np.int64)
-    passes = np.empty(3 * total, dtype=np.int64)
+    cap = total + 16  # one segment per face and level, grown when a face with three crossings overflows it
+    faces = np.empty(cap, dtype=np.int64)
+    bary = np.empty((cap, 2, 3))
+    levels = np.empty(cap, dtype=np.int64)
+    passes = np.empty(cap, dtype=np.int64)
     row = np.zeros((1, 3), dtype=np.int64)
     S = np.empty((1, 3))
     cross = np.zeros((1, 3), dtype=np.bool_)
@@ -380,6 +389,14 @@ def level_segments(F, f, c, i0, count):
                 ns = 3
             if ns == 0:
                 continue
+            if n + ns > cap:
+                cap = 2 * cap + ns
+                faces = _grow_int(faces, n, cap)
+                levels = _grow_int(levels, n, cap)
+                passes = _grow_int(passes, n, cap)
+                nb = np.empty((cap, 2, 3))
+                nb[:n] = bary[:n]
+                bary = nb
             for q in range(ns):
                 if _is_degenerate(tmp, q):
                     continue
@@ -390,7 +407,7 @@ def level_segments(F, f, c, i0, count):
                 levels[n] = lev
                 passes[n] = r
                 n += 1
-    return faces[:n].copy(), bary[:n].copy(), levels[:n].copy(), passes[:n].copy()
+    return faces[:n], bary[:n], levels[:n], passes[:n]
 
 
 @njit(**_JIT)
@@ -416,12 +433,20 @@ def gate_segments(bary, num, den, has_den):
     left to right (as ``sum(axis=2)``).
     """
     k = bary.shape[0]
-    seg = np.empty(3 * k, dtype=np.int64)
-    piece = np.empty(3 * k, dtype=np.int64)
-    out = np.empty((3 * k, 2, 3))
+    cap = k + 16  # mostly one piece per segment; grown when full
+    seg = np.empty(cap, dtype=np.int64)
+    piece = np.empty(cap, dtype=np.int64)
+    out = np.empty((cap, 2, 3))
     br = np.empty(4)
     n = 0
     for s in range(k):
+        if n + 3 > cap:
+            cap = 2 * cap + 3
+            seg = _grow_int(seg, n, cap)
+            piece = _grow_int(piece, n, cap)
+            nb = np.empty((cap, 2, 3))
+            nb[:n] = out[:n]
+            out = nb
         n0 = (bary[s, 0, 0] * num[s, 0] + bary[s, 0, 2] * num[s, 2]) + bary[s, 0, 1] * num[s, 1]
         n1 = (bary[s, 1, 0] * num[s, 0] + bary[s, 1, 2] * num[s, 2]) + bary[s, 1, 1] * num[s, 1]
         if has_den:
@@ -472,4 +497,4 @@ def gate_segments(bary, num, den, has_den):
             seg[n] = s
             piece[n] = j
             n += 1
-    return seg[:n].copy(), piece[:n].copy(), out[:n].copy()
+    return seg[:n], piece[:n], out[:n]

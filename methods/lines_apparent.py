@@ -296,11 +296,23 @@ def _kern_extract(V, F, e, Tg, q1, thr, skip, c, cull):
         if cross:
             cand[nc] = f
             nc += 1
-    faces = np.empty(3 * nc, dtype=np.int64)
-    bary = np.empty((3 * nc, 2, 3))
-    pos = np.empty((3 * nc, 2, 3))
-    strength = np.empty((3 * nc, 2))
-    keep = np.empty(3 * nc, dtype=np.bool_)
+    # the number of segments: one per face with two crossings, three with three (before degenerate ones)
+    total = 0
+    for r in range(nc):
+        f = cand[r]
+        cnt = 0
+        for j in range(3):
+            p, q = F[f, j], F[f, (j + 1) % 3]
+            lo, hi = (p, q) if p < q else (q, p)
+            dd = (Tg[lo, 0] * Tg[hi, 0] + Tg[lo, 2] * Tg[hi, 2]) + Tg[lo, 1] * Tg[hi, 1]
+            if e[lo] * e[hi] * (-1.0 if dd < 0 else 1.0) < 0:
+                cnt += 1
+        total += 1 if cnt == 2 else (3 if cnt == 3 else 0)
+    faces = np.empty(total, dtype=np.int64)
+    bary = np.empty((total, 2, 3))
+    pos = np.empty((total, 2, 3))
+    strength = np.empty((total, 2))
+    keep = np.empty(total, dtype=np.bool_)
     crs = np.zeros(3, dtype=np.bool_)
     lam = np.zeros(3)
     tmp = np.empty((3, 2, 3))
@@ -360,7 +372,7 @@ def _kern_extract(V, F, e, Tg, q1, thr, skip, c, cull):
             ok = smax > thr
             keep[n] = ok
             n += 1
-    return faces[:n].copy(), bary[:n].copy(), pos[:n].copy(), strength[:n].copy(), keep[:n].copy()
+    return faces[:n], bary[:n], pos[:n], strength[:n], keep[:n]
 
 
 def _edge_bary(F, f, lam, j, out, s, end):
