@@ -269,11 +269,11 @@ def _kern_candidates(F, e, T, q1, thr, skip, c, cull, out):
         out[f] = cross
 
 
-def _kern_extract(V, F, e, Tg, q1, thr, skip, c, cull):
+def _kern_extract(V, F, Nf, e, Tg, q1, thr, skip, c, cull, max_test):
     """The extraction of :meth:`ApparentRidgeSolver.lines` in one pass over the faces: the candidate test of
     :func:`_kern_candidates`, the crossings and segments of ``zero_crossings_unsigned`` (its compiled kernels'
     formulas), degenerate segments dropped, end point positions and strengths, and per segment whether it
-    passes the strength filter.
+    passes the strength filter and (``max_test``) the test of :func:`_kern_maximum_test`.
 
     Returns faces (s,), bary (s, 2, 3), positions (s, 2, 3), strength (s, 2) and keep (s,), in face order.
     """
@@ -370,6 +370,20 @@ def _kern_extract(V, F, e, Tg, q1, thr, skip, c, cull):
                 strength[n, end] = sv
                 smax = max(smax, sv)
             ok = smax > thr
+            if ok and max_test:  # _kern_maximum_test, with t = e P⁻¹ t1 at the face's vertices
+                ax, ay, az = pos[n, 0, 0], pos[n, 0, 1], pos[n, 0, 2]
+                dx, dy, dz = pos[n, 1, 0] - ax, pos[n, 1, 1] - ay, pos[n, 1, 2] - az
+                nx, ny, nz = Nf[f, 0], Nf[f, 1], Nf[f, 2]
+                px, py, pz = ny * dz - nz * dy, nz * dx - nx * dz, nx * dy - ny * dx
+                tol = 1e-9 * ((dx * dx + dz * dz) + dy * dy)
+                for k in range(3):
+                    v = F[f, k]
+                    sx, sy, sz = V[v, 0] - ax, V[v, 1] - ay, V[v, 2] - az
+                    side = (sx * px + sz * pz) + sy * py
+                    tx, ty, tz = e[v] * Tg[v, 0], e[v] * Tg[v, 1], e[v] * Tg[v, 2]
+                    tp = (tx * px + tz * pz) + ty * py
+                    if not (side * tp < 0 or abs(side) <= tol):
+                        ok = False
             keep[n] = ok
             n += 1
     return faces[:n], bary[:n], pos[:n], strength[:n], keep[:n]
@@ -606,21 +620,9 @@ class ApparentRidgeSolver:
         if not (np.all(np.isfinite(e)) and np.all(np.isfinite(vc.tangent))):
             raise ValueError("values, directions: contain NaN or inf")
         faces, bary, pos, strength, keep = _jit(_kern_extract)(
-            mesh.V, mesh.F, e, vc.tangent, vc.q1, T, self._near_boundary(rings), vc.ndotv, bool(cull)
-        )
-        if faces.size and maximum_test:
-            sel = np.flatnonzero(keep)
-            ok = np.empty(sel.size, dtype=bool)
-            _jit(_kern_maximum_test)(
-                mesh.V,
-                mesh.face_normals,
-                faces[sel],
-                mesh.F[faces[sel]],
-                pos[sel],
-                e[:, None] * vc.tangent,
-                ok,
-            )
-            keep[sel] = ok
+            mesh.V, mesh.F, mesh.face_normals, e, vc.tangent, vc.q1, T, self._near_boundary(rings), vc.ndotv,
+            bool(cull), bool(maximum_test),
+        )  # fmt: skip
         if faces.size:
             from meshlines import _kernels_lines
 
