@@ -77,20 +77,33 @@ def front_facing(mesh, *, view=(0.0, 0.0, 1.0), camera=None):
 _STRENGTHS = ("radius", "unit")
 
 
-def _radius_strength(mesh, geo, N, Vv, s, camera):
+def _radius_strength(mesh, geo, N, Vv, s, camera, idx=None):
     """Per vertex: the radius of curvature across the contour, ``1/|κ_r|``, over the distance to the eye
-    (perspective), clipped to the bounding-box diagonal (see :func:`contours`)."""
+    (perspective), clipped to the bounding-box diagonal (see :func:`contours`).
+
+    ``idx``: compute it at these vertices only (``N``, ``Vv``, ``s`` are then given at them); the others get
+    0. Every value is computed by the same element-wise formulas either way."""
     w = Vv - s[:, None] * N
     wn = np.linalg.norm(w, axis=1)
     w = w / np.where(wn > 0, wn, 1.0)[:, None]
-    kr = np.abs(geo.normal_curvature(w))
+    if idx is None:
+        kr = np.abs(geo.normal_curvature(w))
+    else:
+        from meshlines.diffgeo import _dot, quadratic_form
+
+        u, v = geo.frames
+        kr = np.abs(quadratic_form(geo.curvature_tensor[idx], _dot(w, u[idx]), _dot(w, v[idx])))
     bb = mesh.bounding_box
     diag = float(np.linalg.norm(bb[1] - bb[0])) or 1.0
     rad = np.minimum(np.divide(1.0, kr, out=np.full_like(kr, diag), where=kr > 1.0 / diag), diag)
     if camera is not None:
-        d = np.linalg.norm(mesh.V - camera, axis=1)
+        d = np.linalg.norm((mesh.V if idx is None else mesh.V[idx]) - camera, axis=1)
         rad = rad / np.where(d > 0, d, 1.0) * diag  # dimension of a length, like the orthographic case
-    return rad
+    if idx is None:
+        return rad
+    out = np.zeros(mesh.n_vertices)
+    out[idx] = rad
+    return out
 
 
 def contours(
@@ -188,7 +201,16 @@ def contours(
     N = geo.normals
     Vv = view_vectors(mesh.V, view=view, camera=camera)
     s = np.einsum("ij,ij->i", N, Vv)
-    sv = _radius_strength(mesh, geo, N, Vv, s, c) if strength == "radius" else None
+    sv = None
+    if strength == "radius" and (kind == "mesh" or trim_inside):
+        sv = _radius_strength(mesh, geo, N, Vv, s, c)
+    elif strength == "radius":
+        # the strength is read at the corners of the faces the contour crosses only: compute it there
+        F = mesh.F
+        neg = (s < 0).view(np.uint8)
+        cnt = neg[F[:, 0]] + neg[F[:, 1]] + neg[F[:, 2]]
+        idx = np.unique(F[(cnt != 0) & (cnt != 3)])
+        sv = _radius_strength(mesh, geo, N[idx], Vv[idx], s[idx], c, idx=idx)
     meta = {"method": "contours", "params": params}
     if kind == "mesh":
         front = front_facing(mesh, view=view, camera=camera)

@@ -247,3 +247,21 @@ def test_compiled_corner_angles_equal_the_mesh_angles(bumpy_torus):
 
     m = _fresh(bumpy_torus)
     assert np.array_equal(K.corner_angles(m.V, m.F), m.corner_angles)
+
+
+def test_contour_strength_at_the_crossed_faces_equals_the_full_field(bumpy_torus):
+    """The contour strength is computed at the corners of the crossed faces only; the same numbers as the
+    radius field of all vertices."""
+    from meshlines.methods.lines_contours import _radius_strength, view_vectors
+
+    m = _fresh(bumpy_torus)
+    cam = np.array([6.0, 2.0, 5.0])
+    ls = contours(m, camera=cam)
+    geo = DiffGeo.of(m)
+    N = geo.normals
+    Vv = view_vectors(m.V, camera=cam)
+    s = np.einsum("ij,ij->i", N, Vv)
+    full = _radius_strength(m, geo, N, Vv, s, cam)
+    ref = np.einsum("kpc,kc->kp", ls.bary, full[ls.verts])
+    np.testing.assert_allclose(ls.strength, ref, rtol=1e-15, atol=0.0)
+    assert len(ls) > 50
