@@ -331,11 +331,20 @@ def near_boundary(mesh: Mesh, rings: int) -> np.ndarray:
     mask = np.array(mesh.is_boundary_vertex, dtype=bool)
     if k < 0:
         return np.zeros_like(mask)
-    A = mesh.vertex_adjacency
+    # one hop per ring along the edges of non-zero length, the non-zero entries of mesh.vertex_adjacency
+    # (A @ mask > 0), in chunks of edges, without building that sparse matrix
+    E, V = mesh.edges, mesh.V
     for _ in range(k):
         if mask.all() or not mask.any():
             break
-        mask = mask | (A @ mask.astype(np.float64) > 0)
+        grown = mask.copy()
+        for s in range(0, E.shape[0], 1 << 20):
+            a, b = E[s : s + (1 << 20), 0], E[s : s + (1 << 20), 1]
+            d = V[b] - V[a]
+            hop = (d * d > 0).any(axis=1)  # |d| > 0 exactly as np.linalg.norm decides it
+            grown[b[hop & mask[a]]] = True
+            grown[a[hop & mask[b]]] = True
+        mask = grown
     return mask
 
 

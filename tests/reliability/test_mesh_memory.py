@@ -132,3 +132,33 @@ def test_chunked_passes_give_the_numbers_of_one_pass(name, monkeypatch):
     Cp = geo.derivative_principal
     swap = np.abs(geo.principal.k2) > np.abs(geo.principal.k1)
     np.testing.assert_array_equal(whole["dominant_derivative"], np.where(swap, Cp[:, 3], Cp[:, 0]))
+
+
+def test_near_boundary_matches_the_sparse_adjacency_definition():
+    """``near_boundary`` hops along edges without building ``vertex_adjacency``: the same marks as
+    ``mask | (A @ mask > 0)`` with ``A`` the sparse matrix of edge lengths (zero-length edges do not join)."""
+    from meshlines.lines import near_boundary
+
+    def reference(mesh, rings):
+        mask = np.array(mesh.is_boundary_vertex, dtype=bool)
+        if rings < 0:
+            return np.zeros_like(mask)
+        A = mesh.vertex_adjacency
+        for _ in range(rings):
+            mask = mask | (A @ mask.astype(np.float64) > 0)
+        return mask
+
+    g = polynomial_graph([0, 0, 0.3, 0.1, -0.2, 0.05, 0.1], n=20)
+    V = np.array(g.V)
+    m0 = Mesh(V, g.F)
+    E, bd = m0.edges, m0.is_boundary_vertex
+    # an interior vertex next to the boundary whose boundary neighbours are moved onto it: its edges to the
+    # boundary have zero length, so one ring does not reach it (allowed with degenerate faces)
+    x = int(np.flatnonzero(~bd & np.isin(np.arange(len(V)), E[bd[E[:, 0]], 1]))[0])
+    nbrs = np.r_[E[E[:, 0] == x, 1], E[E[:, 1] == x, 0]]
+    V2 = V.copy()
+    V2[nbrs[bd[nbrs]]] = V[x]
+    assert not near_boundary(Mesh(V2, g.F, allow_degenerate=True), 1)[x]
+    for m in (Mesh(V, g.F), Mesh(V2, g.F, allow_degenerate=True)):
+        for rings in (-1, 0, 1, 2, 5):
+            np.testing.assert_array_equal(near_boundary(m, rings), reference(m, rings), err_msg=str(rings))
