@@ -7,7 +7,10 @@ Hausdorff distance d to the initial curve after every iteration. One 100-iterati
 rows K0 / K'/K0 / d·10² beside the paper's, the scorecard verdicts (K'/K0 ± 0.05, d × 1.5, K0 ± 5 %), and
 writes the trajectories as JSON (``--out``) for the K/K0-against-d plot (``--plot``).
 
-    .venv/bin/python scripts/table1_dynamics.py --candidates base none --surfaces 8
+    .venv/bin/python scripts/table1_dynamics.py --candidates base none --surfaces 8 --plot dyn.png
+
+Candidates are names of ``CANDIDATES`` (relative to the earlier defaults ``BASE``), optionally with
+``:key=value,...`` overrides, e.g. ``none:max_step=0.0175`` (the current defaults).
 
 Surfaces: seeds 20190000 + 1000·setting + k (independent of the studies' seeds).
 """
@@ -139,6 +142,58 @@ def evaluate(cand, surfaces, settings, engine, curve="hhdd9"):
     return rows, runs
 
 
+def _bound_curve():
+    """(K/K0, d·10²) of the planar lower bound for the (h h d d) zig-zag (docs/reconstruction.md): a curve
+    within d of it turns at least 4·atan(4(a − d)/P) per period, the zig-zag π/2 (a = 0.0224, P = 0.224)."""
+    a, P = 0.0224, 0.2236
+    d = np.linspace(0.0, a, 60)
+    r = 4 * np.arctan(4 * (a - d) / P) / (4 * np.arctan(4 * a / P))
+    return r, 100 * d
+
+
+def plot(dump, path, setting="clean"):
+    """K/K0 against d·10² per iteration: the t = 0 runs' mean trajectory of each candidate (every 5th
+    iteration), the means where its t = 0.5 runs stop and its t = 0.1 runs after 20 and 100 iterations, the
+    paper's points and the planar bound."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 5), dpi=100)
+    for ci, (cand, runs) in enumerate(dump.items()):
+        col = f"C{ci % 10}"
+        zero = [v for k, v in runs.items() if k.startswith(f"{setting}|0.0|")]
+        its = [
+            i for i in range(0, 101, 5) if all(i < len(v["K"]) and not math.isnan(v["d"][i]) for v in zero)
+        ]
+        xs = [np.mean([v["K"][i] / v["K0"] for v in zero]) for i in its]
+        ys = [np.mean([100 * v["d"][i] for v in zero]) for i in its]
+        ax.plot(ys, xs, "-", color=col, lw=1, label=cand)
+        for t, n, mk in ((0.5, 100, "o"), (0.1, 20, "s"), (0.1, 100, "^")):
+            sel = [v for k, v in runs.items() if k.startswith(f"{setting}|{t}|")]
+            pts = [at(v, n) for v in sel]
+            k0 = np.mean([v["K0"] for v in sel])
+            ax.plot(
+                np.mean([100 * d for _, d in pts]), np.mean([K for K, _ in pts]) / k0, mk, color=col, ms=5
+            )
+    paper = {"clean": [(0.82, 0.48), (1.40, 0.37), (3.17, 0.11), (3.86, 0.03)]}.get(setting, [])
+    for dd, rr in paper:
+        ax.plot(dd, rr, "k*", ms=12)
+    r, d = _bound_curve()
+    ax.plot(d, r, "k--", lw=1, label="planar bound (any curve)")
+    ax.set_xlabel("d·10² (Hausdorff distance to the initial curve)")
+    ax.set_ylabel("K/K0")
+    ax.set_title(
+        f"{setting}: t = 0 trajectories (lines), t = 0.5 stop (o), t = 0.1 at n = 20 (s) / 100 (^); paper *"
+    )
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--candidates", nargs="+", default=["base"])
@@ -147,6 +202,7 @@ def main(argv=None):
     ap.add_argument("--engine", default="reference", choices=["reference", "compiled"])
     ap.add_argument("--out", default=None, help="JSON file for the trajectories")
     ap.add_argument("--curve", default="hhdd9", help="initial path of the cubic_polynomial dataset")
+    ap.add_argument("--plot", default=None, help="PNG of K/K0 against d per iteration (clean setting)")
     a = ap.parse_args(argv)
     dump = {}
     for cand in a.candidates:
@@ -165,6 +221,8 @@ def main(argv=None):
     if a.out:
         with open(a.out, "w") as f:
             json.dump(dump, f)
+    if a.plot:
+        plot(dump, a.plot)
 
 
 if __name__ == "__main__":
