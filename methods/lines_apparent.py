@@ -197,6 +197,24 @@ def _kern_gradient_derivative(V, F, Nf, Af, Nv, Wc, g, T, out):
             out[i] += Wc[f, k] * (rx * T[i, 0] + ry * T[i, 1] + rz * T[i, 2])
 
 
+def _kern_e_gradient(V, F, Nf, Af, Nv, Wc, q1, q0, T, out):
+    """The field ``e`` of :func:`apparent_ridge_fields` by the gradient route in one call: ``φ = 1/(q1 +
+    q0)``, the unit tangents ``T / max(|T|, 1)`` (``|T|`` summed ``(x² + y²) + z²``, as ``np.linalg.norm``),
+    :func:`_kern_gradient_derivative`, ``e = −G`` with an exact zero replaced by ``1e-150`` (as
+    :meth:`ApparentRidgeSolver.lines` does); the same numbers as those NumPy steps."""
+    n = q1.shape[0]
+    phi = np.empty(n)
+    Tn = np.empty((n, 3))
+    for i in range(n):
+        phi[i] = 1.0 / (q1[i] + q0)
+        tn = max(math.sqrt((T[i, 0] * T[i, 0] + T[i, 1] * T[i, 1]) + T[i, 2] * T[i, 2]), 1.0)
+        Tn[i, 0], Tn[i, 1], Tn[i, 2] = T[i, 0] / tn, T[i, 1] / tn, T[i, 2] / tn
+    _kern_gradient_derivative(V, F, Nf, Af, Nv, Wc, phi, Tn, out)
+    for i in range(n):
+        g = -out[i]
+        out[i] = 1e-150 if g == 0.0 else g
+
+
 def _kern_difference_derivative(V, F, g, t1, Vv, out):
     """The screen derivative of ``g`` along ``t1`` by differences along the screen line through each vertex
     (see :func:`apparent_ridge_fields`)."""
@@ -419,6 +437,10 @@ def _jit(fn):
             global _edge_bary
             if not hasattr(_edge_bary, "py_func"):
                 _edge_bary = njit(cache=True, nogil=True, error_model="numpy")(_edge_bary)
+        if fn is _kern_e_gradient:
+            global _kern_gradient_derivative
+            if not hasattr(_kern_gradient_derivative, "py_func"):
+                _kern_gradient_derivative = _jit(_kern_gradient_derivative)
         f = njit(cache=True, nogil=True, error_model="numpy")(fn)
         _COMPILED[fn.__name__] = f
     return f
@@ -667,8 +689,18 @@ class ApparentRidgeSolver:
         if not (isinstance(scale, str) or (isinstance(scale, numbers.Real) and not isinstance(scale, bool))):
             raise TypeError(f"scale: expected a string or a positive number, got {type(scale).__name__}")
         L = self._length_scale(scale)
-        fld = self.fields(view=view, camera=camera, derivative=derivative)
-        vc = fld.curvature
+        if DiffGeo._kernels and derivative == "gradient":  # only e is needed: one compiled call for it
+            vc = self.curvature(view=view, camera=camera)
+            e_fast = np.empty(mesh.n_vertices)
+            geo = self.geo
+            _jit(_kern_e_gradient)(
+                mesh.V, mesh.F, mesh.face_normals, mesh.face_areas, geo.normals, geo.corner_weights, vc.q1,
+                self.q0, vc.tangent, e_fast,
+            )  # fmt: skip
+        else:
+            e_fast = None
+            fld = self.fields(view=view, camera=camera, derivative=derivative)
+            vc = fld.curvature
         params = {
             "view": None if v is None else v.tolist(),
             "camera": None if eye is None else eye.tolist(),
@@ -684,7 +716,7 @@ class ApparentRidgeSolver:
         T = thr / L
         # an exact zero (a vertex on a symmetry line of the mesh) counts as positive along the stored
         # direction, so that the line passes through the vertex instead of breaking there
-        e = np.where(fld.e == 0.0, 1e-150, fld.e)
+        e = e_fast if e_fast is not None else np.where(fld.e == 0.0, 1e-150, fld.e)
         if DiffGeo._kernels:
             ls = self._extract(e, vc, T, rings, cull_backfaces, maximum_test, meta)
             if tint > 0 and len(ls):
