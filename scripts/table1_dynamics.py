@@ -108,7 +108,7 @@ def at(run, n):
     return run["K"][k], run["d"][k]
 
 
-def evaluate(cand, surfaces, settings, engine, curve="hhdd9"):
+def evaluate(cand, surfaces, settings, engine, curve="hhdd9", pattern=None):
     CurveSmoother._engine = engine
     opts = parse_candidate(cand)
     runs = {}
@@ -117,6 +117,15 @@ def evaluate(cand, surfaces, settings, engine, curve="hhdd9"):
             continue
         for k in range(surfaces):
             prob = build_dataset("cubic_polynomial", dict(sparams, curve=curve), rng=20190000 + 1000 * si + k)
+            if (
+                pattern is not None
+            ):  # a zig-zag "PAT*R" instead of the dataset's curve (noise on all vertices)
+                from meshlines import SurfaceCurve, SurfacePoint
+                from meshlines.datasets_gen import zigzag_path
+
+                pat, _, rep = pattern.partition("*")
+                path = zigzag_path(pat, int(rep or 1))
+                prob.curve = SurfaceCurve(prob.mesh, [SurfacePoint.vertex(int(v)) for v in path])
             solver = CurveSmoother(prob.mesh)
             for t in (0.5, 0.1, 0.0):
                 runs[(sname, t, k)] = run_one(prob, solver, opts, t)
@@ -202,12 +211,13 @@ def main(argv=None):
     ap.add_argument("--engine", default="reference", choices=["reference", "compiled"])
     ap.add_argument("--out", default=None, help="JSON file for the trajectories")
     ap.add_argument("--curve", default="hhdd9", help="initial path of the cubic_polynomial dataset")
+    ap.add_argument("--pattern", default=None, help='zig-zag "PAT*R" (e.g. "hhd*9") instead of --curve')
     ap.add_argument("--plot", default=None, help="PNG of K/K0 against d per iteration (clean setting)")
     a = ap.parse_args(argv)
     dump = {}
     for cand in a.candidates:
         tic = time.time()
-        rows, runs = evaluate(cand, a.surfaces, a.settings, a.engine, a.curve)
+        rows, runs = evaluate(cand, a.surfaces, a.settings, a.engine, a.curve, a.pattern)
         npass = sum(all(r["ok"].values()) for r in rows)
         print(f"== {cand}  ({time.time() - tic:.0f} s)  pass {npass}/{len(rows)}")
         for r in rows:
