@@ -164,6 +164,57 @@ def _kern_view_curvature(II, U, W, N, P, view, camera, perspective, min_c, q1, q
         cth[i] = c
 
 
+def _kern_view_curvature_lean(II, U, W, N, P, view, camera, perspective, min_c, q1, T, cth):
+    """``q1``, the tangent ``P⁻¹ t1`` and ``cos θ`` of :func:`_kern_view_curvature` (the same operations), without
+    the outputs that the extraction of :meth:`ApparentRidgeSolver.lines` does not read."""
+    for i in range(II.shape[0]):
+        if perspective:
+            dx, dy, dz = camera[0] - P[i, 0], camera[1] - P[i, 1], camera[2] - P[i, 2]
+            ln = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if ln > 0.0:
+                vx, vy, vz = dx / ln, dy / ln, dz / ln
+            else:
+                vx, vy, vz = 0.0, 0.0, 0.0
+        else:
+            vx, vy, vz = view[0], view[1], view[2]
+        nx, ny, nz = N[i, 0], N[i, 1], N[i, 2]
+        ux, uy, uz = U[i, 0], U[i, 1], U[i, 2]
+        sx, sy, sz = W[i, 0], W[i, 1], W[i, 2]
+        c = nx * vx + ny * vy + nz * vz
+        ac = max(abs(c), min_c)
+        wx = vx * ux + vy * uy + vz * uz  # the projected view vector w = v − (n·v) n, |w| = sin θ
+        wy = vx * sx + vy * sy + vz * sz
+        # P⁻¹ = I + (sec θ − 1) ŵŵᵀ = I + β w wᵀ, β = (sec θ − 1)/sin²θ = 1/(|cos θ| (1 + |cos θ|))
+        beta = 1.0 / (ac * (1.0 + ac))
+        p11, p12, p22 = 1.0 + beta * wx * wx, beta * wx * wy, 1.0 + beta * wy * wy
+        A, B, C = II[i, 0], II[i, 1], II[i, 2]
+        a11, a12 = A * p11 + B * p12, A * p12 + B * p22
+        a21, a22 = B * p11 + C * p12, B * p12 + C * p22
+        m1 = a11 * a11 + a21 * a21  # QᵀQ
+        m12 = a11 * a12 + a21 * a22
+        m2 = a12 * a12 + a22 * a22
+        lam = 0.5 * (m1 + m2) + math.hypot(0.5 * (m1 - m2), m12)
+        s1 = math.sqrt(max(lam, 0.0))
+        q1[i] = s1
+        # eigenvector of QᵀQ for lam: the better conditioned of (lam − m2, m12) and (m12, lam − m1)
+        ax, ay = lam - m2, m12
+        bx, by = m12, lam - m1
+        if ax * ax + ay * ay >= bx * bx + by * by:
+            tx, ty = ax, ay
+        else:
+            tx, ty = bx, by
+        nrm = math.hypot(tx, ty)
+        if nrm <= 1e-12 * max(lam, 1e-300):  # QᵀQ ∝ I: every direction is extremal, take u
+            tx, ty = 1.0, 0.0
+        else:
+            tx, ty = tx / nrm, ty / nrm
+        tw = wx * tx + wy * ty
+        Tx, Ty = tx + beta * tw * wx, ty + beta * tw * wy  # P⁻¹ t in the tangent frame
+        for k in range(3):
+            T[i, k] = Tx * U[i, k] + Ty * W[i, k]
+        cth[i] = c
+
+
 def _kern_gradient_derivative(V, F, Nf, Af, Nv, Wc, g, T, out):
     """``out_i = ⟨Σ_f ω_{f,i} R_{f→i} ∇_f g, T_i⟩`` (spec §3.4; as ``DiffGeo.face_to_vertex``)."""
     for i in range(out.shape[0]):
@@ -601,6 +652,18 @@ class ApparentRidgeSolver:
         )
         return ViewDependentCurvature(*out, Vv)
 
+    def _lean_curvature(self, v, eye):
+        """The ``q1``, ``tangent`` and ``ndotv`` of :meth:`curvature` (the same numbers, by
+        :func:`_kern_view_curvature_lean`); the other fields are None."""
+        geo, n = self.geo, self.mesh.n_vertices
+        u, w = geo.frames
+        q1, T, cth = np.empty(n), np.empty((n, 3)), np.empty(n)
+        _jit(_kern_view_curvature_lean)(
+            geo.curvature_tensor, u, w, geo.normals, self.mesh.V, np.zeros(3) if v is None else v,
+            np.zeros(3) if eye is None else eye, eye is not None, MIN_NDOTV, q1, T, cth,
+        )  # fmt: skip
+        return ViewDependentCurvature(q1, None, None, T, cth, None, None)
+
     def fields(self, *, view=(0.0, 0.0, 1.0), camera=None, derivative="gradient"):
         """The :class:`ApparentRidgeFields` for one view, see :func:`apparent_ridge_fields`."""
         check_choice(derivative, _DERIVATIVES, name="derivative")
@@ -689,8 +752,8 @@ class ApparentRidgeSolver:
         if not (isinstance(scale, str) or (isinstance(scale, numbers.Real) and not isinstance(scale, bool))):
             raise TypeError(f"scale: expected a string or a positive number, got {type(scale).__name__}")
         L = self._length_scale(scale)
-        if DiffGeo._kernels and derivative == "gradient":  # only e is needed: one compiled call for it
-            vc = self.curvature(view=view, camera=camera)
+        if DiffGeo._kernels and derivative == "gradient":  # only q1, P⁻¹ t1, n·v and e are needed
+            vc = self._lean_curvature(v, eye)
             e_fast = np.empty(mesh.n_vertices)
             geo = self.geo
             _jit(_kern_e_gradient)(
