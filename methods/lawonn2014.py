@@ -107,14 +107,14 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     single points (a long run can raise Σ|κ| as a whole while a part of it still shortens without: a
     151-point path on the hip mesh stalled at a sharp turn, 3.6× the geodesic's length, before), and a
     stretch along a boundary is one run (its boundary vertex points offer the spokes between their
-    neighbours). Where the shortest path touches an anchor again inside the run, the detour from the
-    anchor back to itself is dropped. The sweeps of this option run in the Python
-    reference (``CurveSmoother`` hands the run to it). At t > 0 only the points with κ⁰ = 0 take part. A
-    contractible closed loop has no geodesic to go to: the shortening contracts it until the allowable
-    region binds, and never below three points. The releases stop where the path would leave a point's
-    allowable region; an iteration whose sweep leaves a region (``region="rollback"``) keeps its
-    straightening, and the run stops there. The ``geodesic`` study compares the three on random cubic
-    surfaces and the cow and fandisk meshes.
+    neighbours; one whose wedge is a single face holding both neighbours is cut across). Where the shortest
+    path touches an anchor again inside the run, the detour from the anchor back to itself is dropped. The
+    sweeps of this option run in the Python reference (``CurveSmoother`` hands the run to it). At t > 0
+    only the points with κ⁰ = 0 take part. A contractible closed loop has no geodesic to go to: the
+    shortening contracts it until the allowable region binds, and never below three points. The releases
+    stop where the path would leave a point's allowable region; an iteration whose sweep leaves a region
+    (``region="rollback"``) keeps its straightening, and the run stops there. The ``geodesic`` study
+    compares the three on random cubic surfaces and the cow and fandisk meshes.
 
 The monotonicity safeguard of spec §2.10 accepts a move only if the local sum Σ|κ| over the moved point and
 its neighbours does not grow by more than ``safeguard_tol`` (relative, default 0.05) of that local sum; the
@@ -1080,7 +1080,12 @@ class _Run:
                     for w, phw in zip(ring.spokes, ring.phi)
                     if lo + eps < phw < hi - eps
                 )
-                return [(v, w) for _, w in spokes] or None
+                if spokes:
+                    return [(v, w) for _, w in spokes]
+                nb = (self.pts[k - 1].sp, self.pts[(k + 1) % len(self.pts)].sp)
+                if not self.closed and point_faces(m, nb[0]) & point_faces(m, nb[1]):
+                    return []  # the wedge is one face holding both neighbours: the path cuts across it
+                return None
             _, sides = self.get_neighbor_sets_vertex(k)
             if not (sides[0][1] or sides[1][1]):
                 return None
