@@ -3,14 +3,16 @@
 Everything is computed lazily, once per mesh, and vectorised over faces (no Python loop over faces):
 
 * per-vertex unit normals (corner-angle, area or Max (1999) weights) and orthonormal tangent frames;
-* mixed Voronoi corner and vertex areas (Meyer et al. 2003, spec §3.1) and the corner weights
+* mixed Voronoi corner and vertex areas (Meyer et al. 2003, docs/feature-lines.md §3.1) and the corner weights
   ``ω_{f,i} = A_{f,i} / A_i``;
-* the cotangent Laplacian and the Voronoi mass matrix (spec §3.5);
-* per-face and per-vertex gradients of scalar fields (spec §3.4);
+* the cotangent Laplacian and the Voronoi mass matrix (docs/feature-lines.md §3.5);
+* per-face and per-vertex gradients of scalar fields (docs/feature-lines.md §3.4);
 * the per-vertex second fundamental form ``II`` and principal curvatures / directions by per-face least
-  squares on normal differences (Rusinkiewicz 2004, spec §3.2);
-* the per-vertex curvature-derivative tensor ``C = ∇II`` by the same scheme applied to ``II`` (spec §3.3);
-* consistent orientation of unsigned directions (principal directions) inside a face (spec §3.4 pitfall).
+  squares on normal differences (Rusinkiewicz 2004, docs/feature-lines.md §3.2);
+* the per-vertex curvature-derivative tensor ``C = ∇II`` by the same scheme applied to ``II`` (docs/feature-lines.md
+  §3.3);
+* consistent orientation of unsigned directions (principal directions) inside a face (docs/feature-lines.md §3.4
+  pitfall).
 
 :meth:`DiffGeo.of` returns the instance cached on the mesh (``mesh._cache``), so every method that needs
 curvature shares one computation.
@@ -25,7 +27,8 @@ bottom). Face orientation is counter-clockwise seen from the side the normals po
 Two orderings of the principal curvatures are offered:
 
 * :attr:`DiffGeo.principal` -- signed, ``k1 ≥ k2`` (as in :mod:`meshlines.datasets_gen`);
-* :attr:`DiffGeo.dominant` -- by magnitude, ``|κ1| ≥ |κ2|`` (as ridges and valleys need, spec §2 and §4.3).
+* :attr:`DiffGeo.dominant` -- by magnitude, ``|κ1| ≥ |κ2|`` (as ridges and valleys need, docs/feature-lines.md §2 and
+  §4.3).
 
 Tensor storage
 --------------
@@ -210,7 +213,7 @@ def cubic_form(Cabcd, x, y):
 
 
 def demarcating_direction(Cabcd):
-    """The unit direction ``g = argmax_{|w|=1} C(w, w, w)`` per row (spec §4.7), in the frame of ``C``.
+    """The unit direction ``g = argmax_{|w|=1} C(w, w, w)`` per row (docs/feature-lines.md §4.7), in the frame of ``C``.
 
     Parameters
     ----------
@@ -552,7 +555,7 @@ class DiffGeo:
 
     @_mesh_cached
     def corner_areas(self):
-        """(m, 3) mixed Voronoi area of each face at each corner (Meyer et al., spec §3.1)."""
+        """(m, 3) mixed Voronoi area of each face at each corner (Meyer et al., docs/feature-lines.md §3.1)."""
         if self._kernels:
             return self._voronoi_compiled()[0]
         m = self.mesh
@@ -606,7 +609,7 @@ class DiffGeo:
         """(n, n) sparse symmetric cotangent matrix ``L`` (negative semi-definite, libigl's convention).
 
         ``L_ij = (cot α_ij + cot β_ij) / 2`` for an edge ``ij`` and ``L_ii = −Σ_j L_ij``; the Laplace-Beltrami
-        operator of spec §3.5 is ``M⁻¹ L`` with ``M`` = :attr:`mass_matrix`.
+        operator of docs/feature-lines.md §3.5 is ``M⁻¹ L`` with ``M`` = :attr:`mass_matrix`.
         """
         m = self.mesh
         F = m.F
@@ -630,9 +633,10 @@ class DiffGeo:
         return sp.diags(self.vertex_areas).tocsr()
 
     def laplace_beltrami(self, values):
-        """``(Δs)_i = (1/A_i) (L s)_i`` for a per-vertex field (n,) or fields (n, c) (spec §3.5).
+        """``(Δs)_i = (1/A_i) (L s)_i`` for a per-vertex field (n,) or fields (n, c) (docs/feature-lines.md §3.5).
 
-        Equivalent to spec §3.5's ``(1/(2A_i)) Σ_j (cot α_ij + cot β_ij)(s_j − s_i)``; zero where ``A_i = 0``.
+        Equivalent to docs/feature-lines.md §3.5's ``(1/(2A_i)) Σ_j (cot α_ij + cot β_ij)(s_j − s_i)``; zero where
+        ``A_i = 0``.
 
         Examples
         --------
@@ -699,7 +703,7 @@ class DiffGeo:
         return out
 
     def face_gradient(self, values):
-        """Constant gradient of the linear interpolant of a per-vertex field in each face (spec §3.4).
+        """Constant gradient of the linear interpolant of a per-vertex field in each face (docs/feature-lines.md §3.4).
 
         Parameters
         ----------
@@ -740,7 +744,7 @@ class DiffGeo:
         """Voronoi-weighted average of per-face tangent vectors, each rotated into the vertex tangent plane.
 
         ``X_i = Σ_{f∋i} ω_{f,i} R_{f→i} X_f`` with ``R_{f→i}`` the rotation taking ``N_f`` to ``n_i``
-        (spec §3.4). Accepts (m, 3) and returns (n, 3).
+        (docs/feature-lines.md §3.4). Accepts (m, 3) and returns (n, 3).
         """
         m = self.mesh
         X = np.asarray(face_vectors, dtype=np.float64)
@@ -780,7 +784,8 @@ class DiffGeo:
         return self._accumulate(x[:, :, None])[:, 0]
 
     def vertex_gradient(self, values):
-        """Per-vertex gradient of a per-vertex field (n,) -> (n, 3), tangent to the vertex normal (spec §3.4).
+        """Per-vertex gradient of a per-vertex field (n,) -> (n, 3), tangent to the vertex normal
+        (docs/feature-lines.md §3.4).
 
         Examples
         --------
@@ -851,7 +856,7 @@ class DiffGeo:
     # curvature (Rusinkiewicz 2004)
     @cached_property
     def face_curvature_tensors(self):
-        """(m, 3) per-face second fundamental form ``(e, f, g)`` in the face frame (spec §3.2 step 3).
+        """(m, 3) per-face second fundamental form ``(e, f, g)`` in the face frame (docs/feature-lines.md §3.2 step 3).
 
         The face frame is ``t = e_0/|e_0|``, ``b = N_f × t`` with ``e_0 = p_2 − p_1``. The three edges give
         six equations ``II (x_j, y_j)ᵀ = (Δn_j·t, Δn_j·b)ᵀ`` for the three unknowns, solved by least squares
@@ -876,7 +881,8 @@ class DiffGeo:
 
     @cached_property
     def curvature_tensor(self):
-        """(n, 3) per-vertex ``II = (A, B, C)`` in the vertex frame :attr:`frames` (spec §3.2 step 4)."""
+        """(n, 3) per-vertex ``II = (A, B, C)`` in the vertex frame :attr:`frames` (docs/feature-lines.md §3.2 step
+        4)."""
         if self._kernels:
             m = self.mesh
             II = _compiled().curvature_tensor(
@@ -976,7 +982,7 @@ class DiffGeo:
     # curvature derivative
     @cached_property
     def face_derivative_tensors(self):
-        """(m, 4) per-face ``C = (a, b, c, d)`` in the face frame (spec §3.3).
+        """(m, 4) per-face ``C = (a, b, c, d)`` in the face frame (docs/feature-lines.md §3.3).
 
         The vertex tensors are re-expressed in the face frame; for each edge the difference
         ``ΔII_j = II_{j−1} − II_{j+1} = (Δe, Δf, Δg)`` gives ``x a + y b = Δe``, ``x b + y c = Δf`` (counted
@@ -1020,7 +1026,7 @@ class DiffGeo:
 
     @cached_property
     def derivative_tensor(self):
-        """(n, 4) per-vertex ``C = (a, b, c, d)`` in the vertex frame :attr:`frames` (spec §3.3)."""
+        """(n, 4) per-vertex ``C = (a, b, c, d)`` in the vertex frame :attr:`frames` (docs/feature-lines.md §3.3)."""
         if self._kernels:
             m = self.mesh
             C = _compiled().derivative_tensor(
@@ -1089,7 +1095,7 @@ class DiffGeo:
         ``src`` and ``dst`` are paired arrays of vertex ids.
 
         Each source frame is rotated by the smallest rotation taking ``n_src`` to ``n_dst`` before the change
-        of basis, as in the transfer of face tensors to vertices (spec §3.3).
+        of basis, as in the transfer of face tensors to vertices (docs/feature-lines.md §3.3).
         """
         src = np.asarray(src, dtype=np.int64)
         dst = np.asarray(dst, dtype=np.int64)

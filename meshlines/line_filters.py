@@ -1,7 +1,8 @@
-"""Smoothing before line extraction, as rtsc's filter buttons do it (trimesh2 ``diffuse.cc``, spec §5).
+"""Smoothing before line extraction, as rtsc's filter buttons do it (trimesh2 ``diffuse.cc``, docs/feature-lines.md §5).
 
 Feature lines use second and third derivatives, so on scans they follow the noise unless the input is smoothed
-(dissertation 4.1). rtsc offers four buttons, applied in this order on medical meshes (spec §5): smooth the
+(dissertation 4.1). rtsc offers four buttons, applied in this order on medical meshes (docs/feature-lines.md §5):
+smooth the
 mesh, diffuse the normals, diffuse the curvature, diffuse its derivative. This module provides all four;
 :func:`filtered` applies them so that every line method computes from the filtered quantities:
 

@@ -24,7 +24,7 @@ points, vertices and face points are all represented), the face id, a strength a
 label. Segments whose end points are the same surface point (same vertex, same mesh edge, same face point)
 and have the same type are chained into polylines; chains stop at junctions (points shared by more than two
 segments). :meth:`LineSet.filter_integral` drops polylines whose line integral
-``S = Σ |P_a − P_b| (σ_a + σ_b)/2`` is below a threshold (spec §3.6).
+``S = Σ |P_a − P_b| (σ_a + σ_b)/2`` is below a threshold (docs/feature-lines.md §3.6).
 
 Scale-normalised thresholds
 ---------------------------
@@ -795,7 +795,7 @@ class LineSet:
         return self._chain()[1]
 
     def line_integrals(self) -> np.ndarray:
-        """(n_polylines,) ``S = Σ |P_a − P_b| (σ_a + σ_b)/2`` per polyline (spec §3.6)."""
+        """(n_polylines,) ``S = Σ |P_a − P_b| (σ_a + σ_b)/2`` per polyline (docs/feature-lines.md §3.6)."""
         ids, n, _ = self._chain()
         w = self.segment_lengths * 0.5 * self.strength.sum(axis=1)
         return np.bincount(ids, weights=w, minlength=n)
@@ -811,7 +811,7 @@ class LineSet:
         return self.subset(keep)
 
     def filter_strength(self, threshold: float) -> LineSet:
-        """Drop segments whose strength is below ``threshold`` at both end points (spec §4.3, rtsc)."""
+        """Drop segments whose strength is below ``threshold`` at both end points (docs/feature-lines.md §4.3, rtsc)."""
         return self.subset(self.strength.max(axis=1) >= float(threshold))
 
     def polylines(self) -> list[Polyline]:
@@ -1325,7 +1325,7 @@ def zero_crossings(
     label: str = "line",
     meta: dict[str, Any] | None = None,
 ) -> LineSet:
-    """Zero set of a scalar field, one segment per face (spec §3.6, scalar and gated zero sets).
+    """Zero set of a scalar field, one segment per face (docs/feature-lines.md §3.6, scalar and gated zero sets).
 
     Parameters
     ----------
@@ -1411,7 +1411,7 @@ def zero_crossings(
 def zero_crossings_unsigned(
     mesh, values, directions, *, faces=None, strength=None, gate=None, max_angle=None, label="line", meta=None
 ):
-    """Zero set of ``e = D_d q`` for a direction field ``d`` known only up to sign (spec §3.6).
+    """Zero set of ``e = D_d q`` for a direction field ``d`` known only up to sign (docs/feature-lines.md §3.6).
 
     Parameters
     ----------

@@ -116,7 +116,7 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     (``region="rollback"``) keeps its straightening, and the run stops there. The ``geodesic`` study
     compares the three on random cubic surfaces and the cow and fandisk meshes.
 
-The monotonicity safeguard of spec §2.10 accepts a move only if the local sum Σ|κ| over the moved point and
+The monotonicity safeguard of docs/method.md §2.10 accepts a move only if the local sum Σ|κ| over the moved point and
 its neighbours does not grow by more than ``safeguard_tol`` (relative, default 0.05) of that local sum; the
 largest accepted increase is reported as ``max_local_increase``. A second, whole-iteration guard keeps the
 source's claim that the curvature decreases: an iteration after which K > K_prev·(1 + ``growth_tol``)
@@ -125,7 +125,7 @@ still grows K does the run stop with reason ``"curvature_increase"`` (the proper
 K(it + 1) ≤ K(it)·(1 + growth_tol)). On the Table 1 rows 1–12 the guard never fires (identical results
 with growth_tol = 0.05); on rows 13–15 (δ = 0.75, heavy noise) it stops about a quarter of the t = 0 runs
 early, changing mean K' by about 1 %.
-Without a tolerance vertex splits at vertices with θ ≠ 2π deadlock (spec §2.10 [CHECKED]): at a cone vertex
+Without a tolerance vertex splits at vertices with θ ≠ 2π deadlock (docs/method.md §2.10 [CHECKED]): at a cone vertex
 (θ < 2π) the vertex measure (2π/θ)(θ/2 − θ_S) is smaller than the planar turning π − θ_S of any split
 chain close to the vertex, so a small split always looks worse by about (2π/θ − 1)·θ_S. Geometric noise
 0.01 makes such defects of a few per cent, and with 1e-3 (the previous default) curves stay stuck on them
@@ -212,7 +212,7 @@ def _desired_crossing(P, Q, ell, s, s_end, kd):
 
     The points X with inscribed angle ∠PXQ = β* = π − κ_d lie on a circle through P and Q of radius
     |PQ| / (2 sin β*), centred on the bisector of PQ at signed distance (|PQ|/2)·cot β* towards X's side
-    (spec §2.10); the answer is the root of that circle on the edge line within [s, s_end]. Returns None when
+    (docs/method.md §2.10); the answer is the root of that circle on the edge line within [s, s_end]. Returns None when
     there is no such root (the caller then bisects).
     """
     beta = math.pi - kd
@@ -459,7 +459,7 @@ class CurveSmoother:
             than this fraction per iteration, whatever the per-move tolerance lets single moves do.
         lemma2_shortcut : bool
             Skip the per-move safeguard for edge moves whose neighbours p_{i±1}, p_{i±2} are all edge points,
-            where Lemma 2 (spec §2.10) guarantees Σ|κ| cannot grow (default True; the whole-iteration guard
+            where Lemma 2 (docs/method.md §2.10) guarantees Σ|κ| cannot grow (default True; the whole-iteration guard
             still applies). ``False`` evaluates the safeguard for every move.
         patience : int >= 1
             The "no further decrease" criterion fires after this many consecutive iterations whose
@@ -988,7 +988,7 @@ class _Run:
         self.max_local_increase = saved[3]
 
     def test_abort_criteria(self):
-        """testAbortCriteria(p, T), evaluated after each sweep (spec §2.11); returns a reason or None.
+        """testAbortCriteria(p, T), evaluated after each sweep (docs/method.md §2.11); returns a reason or None.
 
         1. allowable region: some point is farther than T_j from its original point (``region="rollback"``);
         2. desired overall curvature reached: K <= (1 + τ)·t·K0 (``target_band="tau"``) or K <= t·K0

@@ -216,7 +216,7 @@ def _kern_view_curvature_lean(II, U, W, N, P, view, camera, perspective, min_c, 
 
 
 def _kern_gradient_derivative(V, F, Nf, Af, Nv, Wc, g, T, out):
-    """``out_i = ⟨Σ_f ω_{f,i} R_{f→i} ∇_f g, T_i⟩`` (spec §3.4; as ``DiffGeo.face_to_vertex``)."""
+    """``out_i = ⟨Σ_f ω_{f,i} R_{f→i} ∇_f g, T_i⟩`` (docs/feature-lines.md §3.4; as ``DiffGeo.face_to_vertex``)."""
     for i in range(out.shape[0]):
         out[i] = 0.0
     for f in range(F.shape[0]):
@@ -550,7 +550,7 @@ def _kern_maximum_test(V, Nf, faces, verts, pos, tvec, out):
 
 def _maximum_test(V, Nf, ls, tvec):
     """(k,) bool: segments across which ``t = D_{t1} q1 · P⁻¹ t1`` at every vertex of the face off the
-    segment's line points towards the line (``q1`` increases towards it from both sides, spec §4.5).
+    segment's line points towards the line (``q1`` increases towards it from both sides, docs/feature-lines.md §4.5).
 
     Compiled (:func:`_kern_maximum_test`) unless ``DiffGeo._kernels`` is off (the numpy reference below)."""
     if DiffGeo._kernels:
@@ -807,7 +807,7 @@ class ApparentRidgeSolver:
 
 def view_dependent_curvature(mesh, *, view=(0.0, 0.0, 1.0), camera=None):
     """The view-dependent shape operator ``Q = S P⁻¹`` per vertex, its largest singular value ``q1`` and the
-    screen direction ``t1`` that attains it (spec §4.5).
+    screen direction ``t1`` that attains it (docs/feature-lines.md §4.5).
 
     Parameters
     ----------
@@ -885,7 +885,8 @@ def apparent_ridge_fields(mesh, *, view=(0.0, 0.0, 1.0), camera=None, derivative
     Notes
     -----
     ``D_{t1} q1`` is the derivative of ``q1`` per unit of screen distance along ``t1``, that is the surface
-    derivative along ``T = P⁻¹ t1`` (spec §4.5). Near the contour both factors blow up: ``q1 ~ 1/|cos θ|`` and
+    derivative along ``T = P⁻¹ t1`` (docs/feature-lines.md §4.5). Near the contour both factors blow up: ``q1 ~ 1/|cos
+    θ|`` and
     ``|T| ~ 1/|cos θ|``, which linear interpolation and differences resolve badly. Apparent ridges only need
     the zeros and signs of ``D_{t1} q1``, so the differentiated field is ``φ = 1/(q1 + q0)``, along the unit
     tangent ``T̂ = T/|T|``. ``q0`` is one over the largest distance of a vertex from the vertex centroid (so
@@ -899,7 +900,8 @@ def apparent_ridge_fields(mesh, *, view=(0.0, 0.0, 1.0), camera=None, derivative
     The gradient of the per-vertex ``φ`` is taken in one of two ways:
 
     * ``"gradient"`` (default): the Voronoi-weighted average of the face gradients, each rotated into the
-      vertex tangent plane (spec §3.4, ``DiffGeo.face_to_vertex(DiffGeo.face_gradient(φ))``), dotted with
+      vertex tangent plane (docs/feature-lines.md §3.4, ``DiffGeo.face_to_vertex(DiffGeo.face_gradient(φ))``), dotted
+      with
       ``T̂``.
     * ``"difference"`` (after rtsc's ``compute_Dt1q1``): the plane through ``p_i`` spanned by ``v_i`` and
       ``t1`` holds the surface points that project onto the screen line through ``p_i`` along ``t1``. In each
@@ -959,7 +961,7 @@ def apparent_ridges(
     camera : (3,) array_like of float, optional
         Perspective camera position.
     threshold : float, optional
-        Strength filter on the view-dependent curvature (spec §4.5): faces whose three vertices have
+        Strength filter on the view-dependent curvature (docs/feature-lines.md §4.5): faces whose three vertices have
         ``q1 ≤ threshold / L`` are skipped, and segments with ``q1 ≤ threshold / L`` at both end points are
         dropped (default 5; 0 keeps all). ``q1`` is a curvature, hence the division by the length ``L``. With
         the default bounding-box scale a sphere has ``q1 L = 2√3 / |cos θ| ≥ 3.46``, so 5 keeps the contour
@@ -968,7 +970,8 @@ def apparent_ridges(
         The length ``L``, see :func:`meshlines.lines.length_scale` (default the bounding-box diagonal). rtsc's
         default ``q1² > 0.1 / feature_size²`` is ``threshold=0.316, scale="feature_size"``.
     min_integral : float, optional
-        Line-integral filter (spec §3.6): a polyline is kept iff ``∫ q1 ds ≥ min_integral`` (default 1; 0 keeps
+        Line-integral filter (docs/feature-lines.md §3.6): a polyline is kept iff ``∫ q1 ds ≥ min_integral`` (default
+        1; 0 keeps
         everything, as rtsc). The integral is dimensionless; 1 keeps lines at least as long as their
         view-dependent radius of curvature and removes the short fragments that noise in the third-order
         field leaves on irregular meshes.
@@ -999,7 +1002,8 @@ def apparent_ridges(
 
     Notes
     -----
-    Definition (Judd et al. 2007, spec §4.5): apparent ridges are the points where ``D_{t1} q1 = 0`` and
+    Definition (Judd et al. 2007, docs/feature-lines.md §4.5): apparent ridges are the points where ``D_{t1} q1 = 0``
+    and
     ``D_{t1} D_{t1} q1 < 0``, with ``q1`` and ``t1`` from :func:`view_dependent_curvature` and derivatives per
     unit of screen distance (:func:`apparent_ridge_fields`). Judd et al. draw ridges and valleys alike (``q1 ≥
     0`` has no sign), so there is one label.

@@ -72,7 +72,8 @@ def crease_lines(mesh, *, angle=30.0, kind="all"):
     angle : float, optional
         Threshold τ in degrees, in ``[0, 180)`` (default 30°, VTK's feature angle). An edge is a crease iff
         the angle between its two face normals exceeds it, ``angle(N_f1, N_f2) > τ``, i.e.
-        ``⟨N_f1, N_f2⟩ < cos τ`` (spec §4.2: the dissertation's ``⟨n_i, n_j⟩ > τ′`` read with ``τ′ = cos τ``
+        ``⟨N_f1, N_f2⟩ < cos τ`` (docs/feature-lines.md §4.2: the dissertation's ``⟨n_i, n_j⟩ > τ′`` read with ``τ′ =
+        cos τ``
         and the inequality reversed).
     kind : {'all', 'convex', 'concave'}, optional
         Keep all creases (default) or only convex / concave ones (see :func:`dihedral_angles`).
@@ -86,7 +87,7 @@ def crease_lines(mesh, *, angle=30.0, kind="all"):
     Notes
     -----
     View-independent and first order (face normals only). Boundary edges have no dihedral angle and are never
-    creases. There is no further filtering: the test is purely local (spec §4.2 summary).
+    creases. There is no further filtering: the test is purely local (docs/feature-lines.md §4.2 summary).
 
     References
     ----------

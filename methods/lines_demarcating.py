@@ -43,7 +43,7 @@ def demarcating_fields(mesh):
     Notes
     -----
     ``g_p`` maximises the cubic form ``C(w, w, w)`` of :attr:`~meshlines.diffgeo.DiffGeo.derivative_tensor`
-    over unit tangents (:func:`~meshlines.diffgeo.demarcating_direction`, spec §4.7). ``κ_n(g_p)`` is
+    over unit tangents (:func:`~meshlines.diffgeo.demarcating_direction`, docs/feature-lines.md §4.7). ``κ_n(g_p)`` is
     evaluated with the full tensor ``II`` in the vertex frame, so it stays well defined at umbilics and planar
     points.
 
@@ -99,7 +99,7 @@ def demarcating_curves(mesh, *, threshold=10.0, scale="bbox", angle_tol=45.0, bo
 
     Notes
     -----
-    Per face (Kolomenkin et al. Sec. 3.2, as paraphrased in spec §4.7): if no two corner directions are
+    Per face (Kolomenkin et al. Sec. 3.2, as paraphrased in docs/feature-lines.md §4.7): if no two corner directions are
     similar the face is discarded; if exactly one pair is similar, the derivative tensors of that pair are
     transported into the third vertex's frame, averaged, and ``g_p`` and ``κ_n(g_p)`` (with the third vertex's
     own ``II``) are recomputed there, for this face only; otherwise the vertex values are used. The zero

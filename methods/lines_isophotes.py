@@ -85,7 +85,7 @@ def _illumination(mesh, light, view, camera):
 
 
 def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, cull_back=False, preset=None):
-    """Isophotes of ``mesh``: the curves ``n·l = c`` for several illumination levels ``c`` (spec §4.9).
+    """Isophotes of ``mesh``: the curves ``n·l = c`` for several illumination levels ``c`` (docs/feature-lines.md §4.9).
 
     Parameters
     ----------
@@ -126,7 +126,8 @@ def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, 
     -----
     Per vertex ``f_i = n_i·l`` with the :class:`~meshlines.diffgeo.DiffGeo` vertex normals (the same normals
     as :func:`~meshlines.methods.lines_contours.contours`), and for each level the zero crossings of
-    ``f − c``, interpolated linearly on the edges (spec §3.6; 0 counts as positive). The level ``c = 0`` of a
+    ``f − c``, interpolated linearly on the edges (docs/feature-lines.md §3.6; 0 counts as positive). The level ``c =
+    0`` of a
     headlight is the smooth contour. With a distant light, an isophote on a sphere is the circle of points
     whose normal makes the angle ``arccos c`` with ``l``.
 
@@ -139,7 +140,7 @@ def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, 
     .. [1] T. Poeschl, "Detecting surface irregularities using isophotes", Computer Aided Geometric Design
        1(2), 1984, 163-168.
     .. [2] rtsc (S. Rusinkiewicz, D. DeCarlo), ``draw_isophotes``: the levels ``j/k`` and the back-face culling
-       used here (spec §4.9, §7).
+       used here (docs/feature-lines.md §4.9).
 
     Examples
     --------

@@ -67,7 +67,8 @@ def laplacian_lines(
         Default 3, the same as :func:`~meshlines.methods.lines_pel.photic_extremum_lines` (they then share
         the cached smoothed normals). Reason: the Laplacian of ``n·l`` is a second derivative of the normals,
         and on scanned meshes its zero set without smoothing follows the scanner noise (Zhang et al. smooth
-        the normals too, spec §4.8); 3 passes remove the triangle-scale noise and keep features a few edges
+        the normals too, docs/feature-lines.md §4.8); 3 passes remove the triangle-scale noise and keep features a few
+        edges
         wide. 0 differentiates the raw illumination.
     gradient : {'fit', 'voronoi'}, optional
         Estimator of ``∇f`` for the threshold (default ``"fit"``; see
@@ -96,13 +97,13 @@ def laplacian_lines(
 
     Notes
     -----
-    The surface analogue of the Laplacian-of-Gaussian edge detector (spec §4.8): the zero set of the
-    Laplace–Beltrami of the illumination, with the cotangent formula of spec §3.5,
+    The surface analogue of the Laplacian-of-Gaussian edge detector (docs/feature-lines.md §4.8): the zero set of the
+    Laplace–Beltrami of the illumination, with the cotangent formula of docs/feature-lines.md §3.5,
     ``(Δf)_i = (1/(2A_i)) Σ_j (cot α_ij + cot β_ij)(f_j − f_i)``. For a constant light ``Δf = (Δn)·l``
     with ``Δn`` precomputed once per mesh (Zhang et al.'s trick), so a new light costs one dot product per
     vertex plus the extraction; a perspective headlight ``l_i = v_i`` is applied to ``f`` directly. Zero
     crossings of a Laplacian also appear in flat, weakly shaded regions, so the lines are gated by
-    ``|∇f| > τ``, interpolated linearly along each segment and cut where it crosses ``τ`` (spec §3.6,
+    ``|∇f| > τ``, interpolated linearly along each segment and cut where it crosses ``τ`` (docs/feature-lines.md §3.6,
     gated zero sets). Compared with photic extremum lines: ``D_ŵ|∇f| = ∇²f(ŵ, ŵ)`` while
     ``Δf = ∇²f(ŵ, ŵ) + ∇²f(ŵ⊥, ŵ⊥)``, so the two agree where the illumination varies in one direction only
     (a generalised cylinder lit across its rulings), and Laplacian lines have no extremum test, so they also

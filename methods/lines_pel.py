@@ -229,7 +229,8 @@ def _smoothing_operator(geo):
 
     ``S`` is the (n, n) sparse row-stochastic matrix averaging ``j ∈ {i} ∪ N(i)`` with weights
     ``A_j exp(−|p_i − p_j|² / (2σ²)) max(n_i·n_j, 0)``, ``σ`` half the median edge length (trimesh2's
-    ``diffuse_*`` weights and initial ``σ``, spec §5). ``(mx, my)`` (n,) are the tangent-frame coordinates of
+    ``diffuse_*`` weights and initial ``σ``, docs/feature-lines.md §5). ``(mx, my)`` (n,) are the tangent-frame
+    coordinates of
     the weighted mean offset ``Σ_j S_ij (p_j − p_i)``: an irregular stencil is not centred, and ``S`` alone
     would shift a field by ``m·∇f`` (see :func:`_smooth`).
     """
@@ -395,7 +396,7 @@ def illumination(
       the unlit part is the back side anyway. Clamping puts a kink on the terminator ``n·l = 0``, where the
       derivatives are one-sided; with ``clamp=True`` the unlit part is flat (``f = ∇f = 0``) and carries no
       lines.
-    * **Gradient.** ``"voronoi"`` is spec §3.4: ``∇f(i) = Σ_f ω_{f,i} R_{f→i} ∇_f f``, the constant
+    * **Gradient.** ``"voronoi"`` is docs/feature-lines.md §3.4: ``∇f(i) = Σ_f ω_{f,i} R_{f→i} ∇_f f``, the constant
       gradients of the linear interpolant in the faces rotated into the vertex tangent plane and averaged with
       the mixed Voronoi weights (as :meth:`~meshlines.diffgeo.DiffGeo.vertex_gradient`). It is first-order
       accurate where the mesh is irregular, so the second gradient of the PEL chain does not converge there
@@ -412,7 +413,8 @@ def illumination(
     * **Smoothing.** Each pass replaces ``f_i`` by ``Σ_j w_ij f_j − m_i·∇f_i`` over ``i`` and its
       neighbours, with weights ``w_ij ∝ A_j exp(−|p_i − p_j|²/(2σ²)) max(n_i·n_j, 0)`` summing to 1 and ``σ``
       half the median edge length (the Gaussian, normal-compatibility and area weights of trimesh2's
-      diffusion tools, spec §5, restricted to the 1-ring). ``m_i = Σ_j w_ij (p_j − p_i)`` is the weighted
+      diffusion tools, docs/feature-lines.md §5, restricted to the 1-ring). ``m_i = Σ_j w_ij (p_j − p_i)`` is the
+      weighted
       mean offset: where the mesh is irregular the stencil is not centred, and the plain average would move
       the field by ``m_i·∇f``, an ``O(h)`` error that changes from vertex to vertex and that the PEL chain
       differentiates twice (on an icosphere it creates spurious lines); with the correction linear fields
@@ -468,7 +470,7 @@ class PELFields(NamedTuple):
 def pel_fields(
     mesh, *, view=(0.0, 0.0, 1.0), camera=None, light=None, clamp=False, smoothing=0, gradient="fit"
 ):
-    """The per-vertex fields photic extremum lines are extracted from (spec §4.6, pipeline steps 1–4).
+    """The per-vertex fields photic extremum lines are extracted from (docs/feature-lines.md §4.6, pipeline steps 1–4).
 
     Parameters
     ----------
@@ -484,7 +486,8 @@ def pel_fields(
 
     Notes
     -----
-    Three chained per-vertex gradients (spec §3.4, §4.6): ``∇f``; then ``g = |∇f|`` and ``ŵ = ∇f/g`` (a true
+    Three chained per-vertex gradients (docs/feature-lines.md §3.4, §4.6): ``∇f``; then ``g = |∇f|`` and ``ŵ = ∇f/g``
+    (a true
     vector field, no sign ambiguity); ``D_ŵ g = ⟨∇g, ŵ⟩``; ``D_ŵ D_ŵ g = ⟨∇(D_ŵ g), ŵ⟩``. Each gradient is
     one product with the cached sparse gradient matrix; vectors are kept in the vertex frames in between.
 
@@ -593,14 +596,17 @@ def photic_extremum_lines(
     Notes
     -----
     With ``g = |∇f|`` and ``ŵ = ∇f/g`` the PELs are the maxima of ``g`` along ``ŵ``: ``D_ŵ g = 0`` and
-    ``D_ŵ D_ŵ g < 0``, a Canny edge of the shading on the surface (spec §4.6). The per-vertex fields come
+    ``D_ŵ D_ŵ g < 0``, a Canny edge of the shading on the surface (docs/feature-lines.md §4.6). The per-vertex fields
+    come
     from :func:`pel_fields`. The zero set of ``D_ŵ g`` is extracted by linear interpolation on the edges
-    (:func:`~meshlines.lines.zero_crossings`, spec §3.6), the parts where the interpolated ``D_ŵ D_ŵ g`` is
+    (:func:`~meshlines.lines.zero_crossings`, docs/feature-lines.md §3.6), the parts where the interpolated ``D_ŵ D_ŵ
+    g`` is
     not negative are cut away (a gate), and then the per-point and line-integral filters are applied.
 
     PELs are invariant under ``f → −f`` (``ŵ`` and ``D_ŵ g`` flip together), so an orthographic headlight
     draws the same lines on the front and the back of a closed surface; visibility is left to the
-    renderer's depth test (spec §2). On a sphere the PELs of a directional light are its terminator, and
+    renderer's depth test (docs/feature-lines.md §2). On a sphere the PELs of a directional light are its terminator,
+    and
     those of an orthographic headlight the contour.
 
     References

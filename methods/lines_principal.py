@@ -39,7 +39,8 @@ def principal_highlights(
     boundary_rings=2,
     preset=None,
 ):
-    """Principal highlights of ``mesh`` for one view: where the view vector is orthogonal to ``e1`` (spec §4.9).
+    """Principal highlights of ``mesh`` for one view: where the view vector is orthogonal to ``e1``
+    (docs/feature-lines.md §4.9).
 
     Parameters
     ----------
@@ -198,7 +199,8 @@ def curvature_zero_lines(
     Second order and view-independent: the separation of elliptic from hyperbolic regions (``K = 0``; the
     inflection lines of the shading of a cylinder-like bend) and the curves where the surface is locally
     minimal (``H = 0``, where a convex and a concave bend of equal size meet). Zero crossings of the per-vertex
-    values by linear interpolation (spec §3.6). rtsc draws both in red on its ``K`` and ``H`` keys and culls
+    values by linear interpolation (docs/feature-lines.md §3.6). rtsc draws both in red on its ``K`` and ``H`` keys and
+    culls
     back faces while drawing; here the drawing's hidden-line removal does that.
 
     Examples

@@ -54,7 +54,7 @@ def ridge_fields(mesh, *, derivative="tensor"):
     derivative : {'tensor', 'gradient'}, optional
         How ``e = D_{k1} κ1`` is computed: ``"tensor"`` (default) ``e = C(k1, k1, k1)`` from the curvature
         derivative tensor (Rusinkiewicz 2004, rtsc's route); ``"gradient"`` ``e = ⟨∇κ1, k1⟩`` with the vertex
-        gradient of the per-vertex ``κ1`` (the dissertation's route, spec §3.4).
+        gradient of the per-vertex ``κ1`` (the dissertation's route, docs/feature-lines.md §3.4).
 
     Returns
     -------
@@ -119,7 +119,8 @@ def ridges_valleys(
     scale="feature_size",
     preset=None,
 ):
-    """Ridges and valleys of ``mesh``: ``D_{k1} κ1 = 0`` with the extremum and sign conditions (spec §4.3).
+    """Ridges and valleys of ``mesh``: ``D_{k1} κ1 = 0`` with the extremum and sign conditions (docs/feature-lines.md
+    §4.3).
 
     Parameters
     ----------

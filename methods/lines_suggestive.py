@@ -56,7 +56,7 @@ def _view_dots(geo, mesh, v, c):
 
 
 def suggestive_fields(mesh, *, view=(0.0, 0.0, 1.0), camera=None):
-    """Radial curvature and its radial derivative for one view, per vertex (spec §4.4).
+    """Radial curvature and its radial derivative for one view, per vertex (docs/feature-lines.md §4.4).
 
     Parameters
     ----------
@@ -82,7 +82,7 @@ def suggestive_fields(mesh, *, view=(0.0, 0.0, 1.0), camera=None):
     * ``kr = κ1 x² + κ2 y² = κ_r sin²θ``;
     * ``dwkr = C(w, w, w)/sin²θ − 2 cos θ τ_r² = D_ŵ κ_r sin θ``, with ``C`` the curvature-derivative tensor
       (:attr:`~meshlines.diffgeo.DiffGeo.derivative_principal`) and ``τ_r = (κ2 − κ1) x y / sin²θ`` the
-      geodesic torsion in ``ŵ`` (spec §4.4, rtsc's ``compute_perview``).
+      geodesic torsion in ``ŵ`` (docs/feature-lines.md §4.4, rtsc's ``compute_perview``).
 
     ``D_ŵ κ_r = C(ŵ, ŵ, ŵ) − 2 τ_r² cot θ`` holds for perspective views as well: moving along ``ŵ`` changes
     the eye direction only within the plane of ``n`` and ``ŵ``, so ``ŵ`` turns by ``−τ_r cot θ`` per unit
@@ -227,7 +227,7 @@ def suggestive_contours(
     interpolation="linear",
     preset=None,
 ):
-    """Suggestive contours of ``mesh`` for one view: ``κ_r = 0`` with ``D_ŵ κ_r > 0`` (spec §4.4).
+    """Suggestive contours of ``mesh`` for one view: ``κ_r = 0`` with ``D_ŵ κ_r > 0`` (docs/feature-lines.md §4.4).
 
     Parameters
     ----------
@@ -275,7 +275,8 @@ def suggestive_contours(
     -----
     The suggestive contour generator is the set of points where the radial curvature ``κ_r = II(ŵ, ŵ)``
     vanishes and increases towards the viewer's projected direction, ``D_ŵ κ_r > 0`` (equivalently, the minima
-    of ``n·v`` along ``w``); ``θ`` is the angle between ``n`` and ``v``. Discretisation (spec §4.4, §3.6):
+    of ``n·v`` along ``w``); ``θ`` is the angle between ``n`` and ``v``. Discretisation (docs/feature-lines.md §4.4,
+    §3.6):
 
     1. per vertex, ``κ_r sin²θ`` and ``D_ŵ κ_r sin θ`` from :func:`suggestive_fields`;
     2. zero crossings of ``κ_r sin²θ`` (linear interpolation on the edges), skipping faces with ``n·v ≤ 0`` at
@@ -339,7 +340,7 @@ def suggestive_highlights(
     interpolation="linear",
     preset=None,
 ):
-    """Suggestive highlights of ``mesh`` for one view: ``κ_r = 0`` with ``D_ŵ κ_r < 0`` (spec §4.9).
+    """Suggestive highlights of ``mesh`` for one view: ``κ_r = 0`` with ``D_ŵ κ_r < 0`` (docs/feature-lines.md §4.9).
 
     Parameters
     ----------

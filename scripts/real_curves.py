@@ -2,7 +2,7 @@
 
 For each mesh, seed and curve kind (open, closed) the curve is drawn as a user draws it: ``--picks`` control
 vertices by farthest-point sampling (graph distance over the mesh edges, first pick
-``numpy.random.default_rng(seed).integers(n_vertices)``, as ``../shared/tools/fps_picks.py``), joined by
+``numpy.random.default_rng(seed).integers(n_vertices)``, the rule of docs/method.md §3.5), joined by
 Dijkstra paths (retraced legs pruned, the default of ``dijkstra_curve``). Then, with default parameters:
 
 * **t = 1 is the identity**: same points, same K, every pick kept (``identity``);
@@ -47,7 +47,7 @@ GAP_TOL = 1e-6
 
 def fps_picks(mesh, k, seed):
     """Farthest-point picks (:func:`meshlines.initial_curves.farthest_point_picks`, the rule of
-    ``../shared/tools/fps_picks.py``)."""
+    docs/method.md §3.5)."""
     from meshlines.initial_curves import farthest_point_picks
 
     return farthest_point_picks(mesh, k, rng=seed)

@@ -65,13 +65,7 @@ _OUTSIDE = re.compile(r"curve_smoothing\.md|feature_lines\.md|shared/(?!meshes\b
 _SPEC_SECTION = re.compile(r"\bspecs? *§")
 #: files owned by work in progress that still cite the specifications outside the repository; each entry
 #: must still hold such a reference (remove it once the file is fixed)
-PENDING = {
-    "meshlines/diffgeo.py", "meshlines/lines.py", "meshlines/line_filters.py", "methods/lawonn2014.py",
-    "methods/lines_apparent.py", "methods/lines_creases.py", "methods/lines_demarcating.py",
-    "methods/lines_isophotes.py", "methods/lines_laplacian.py", "methods/lines_pel.py",
-    "methods/lines_principal.py", "methods/lines_ridges.py", "methods/lines_suggestive.py",
-    "scripts/real_curves.py",
-}  # fmt: skip
+PENDING: set[str] = set()
 
 
 def _own_text_files():
