@@ -751,15 +751,17 @@ def _read_ply(name, data):
 
     found = {}
     if endian is None:
-        body = data[offset:].decode("latin-1")
-        if "\x00" in body:
+        if data.find(b"\x00", offset) >= 0:
             raise _err(name, "binary data (NUL bytes) in an ASCII PLY body")
-        tokens = body.split()
-        try:
-            nums = np.array(tokens, dtype=np.float64)
-        except ValueError:
-            bad = next(t for t in tokens if not _is_float(t))
-            raise _err(name, f"invalid number {bad[:30]!r} in the ASCII PLY data") from None
+        nums = _ascii_numbers(data, offset)
+        if nums is None:  # something the fast parser does not read: the token path names it
+            body = data[offset:].decode("latin-1")
+            tokens = body.split()
+            try:
+                nums = np.array(tokens, dtype=np.float64)
+            except ValueError:
+                bad = next(t for t in tokens if not _is_float(t))
+                raise _err(name, f"invalid number {bad[:30]!r} in the ASCII PLY data") from None
         pos = 0
         for el_name, count, props in elements:
             out, pos = _ply_ascii_element(name, nums, pos, el_name, count, props, wanted.get(el_name, ()))
@@ -803,6 +805,30 @@ def _list_length(value):
     if not math.isfinite(value) or value < 0 or value != math.floor(value):
         return None
     return int(value)
+
+
+_PLAIN_NUMBERS = re.compile(rb"[0-9eE+\-.\s]*")
+
+
+def _ascii_numbers(data, offset):
+    """The whitespace-separated decimal numbers of ``data[offset:]`` as float64, parsed by NumPy without a
+    Python string per token (a 5.8M-face ASCII PLY: 3.4 GB of tokens before); None when the body holds
+    anything but digits, signs, points, exponents and whitespace (``nan``, ``inf``, ``1_0``, garbage: the
+    token path reads or refuses those exactly as before)."""
+    body = memoryview(data)[offset:]
+    if _PLAIN_NUMBERS.fullmatch(body) is None:
+        return None
+    if re.fullmatch(rb"\s*", body):
+        return np.empty(0)  # (NumPy's parser returns [-1.0] for blank text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        try:
+            nums = np.fromstring(bytes(body), dtype=np.float64, sep=" ")
+        except (ValueError, DeprecationWarning):
+            return None
+    # a token the parser cannot finish ("1.2.3", "--1", "1e") stops it early, which NumPy reports by the
+    # DeprecationWarning caught above; element counts and left-over values are checked by the caller
+    return nums
 
 
 def _is_float(tok):

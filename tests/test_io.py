@@ -1082,3 +1082,49 @@ def test_shared_meshes_dir_can_be_overridden(tmp_path, monkeypatch):
     monkeypatch.setenv("MESHLINES_SHARED_MESHES", str(tmp_path / "nowhere"))
     with pytest.raises(pytest.skip.Exception, match="shared/meshes not found"):
         shared_meshes_dir()
+
+
+def test_ascii_ply_fast_parser_reads_what_the_token_path_reads(tmp_path, monkeypatch):
+    """The ASCII PLY body is parsed by NumPy without a Python string per token; it gives the token path's
+    arrays exactly (signs, exponents, tabs, CRLF), and hands anything else (``nan``, ``1_0``, garbage) to
+    the token path, which reads or refuses it as before."""
+    import meshlines.io as io_mod
+
+    head = (
+        "ply\r\nformat ascii 1.0\r\nelement vertex 4\r\nproperty float x\r\nproperty float y\r\n"
+        "property float z\r\nelement face 2\r\nproperty list uchar int vertex_indices\r\nend_header\r\n"
+    )
+    body = "0 0 0\r\n1e0 -0 +0.0\r\n0\t1.0E+00 0\r\n.5 .25 -1.5e-1\r\n3 0 1 2\r\n3 0 2 3\r\n"
+    path = tmp_path / "m.ply"
+    path.write_bytes((head + body).encode())
+    V, F = read_mesh(path)
+    monkeypatch.setattr(io_mod, "_ascii_numbers", lambda data, offset: None)
+    V2, F2 = read_mesh(path)
+    assert np.array_equal(V, V2) and np.array_equal(F, F2)
+    assert V[3].tolist() == [0.5, 0.25, -0.15]
+    monkeypatch.undo()
+    for bad, match in (("1.2.3", "1.2.3"), ("--1", "--1"), ("abc", "abc")):
+        path.write_bytes((head + body.replace(".5", bad, 1)).encode())
+        with pytest.raises(MeshIOError, match=re.escape(match)):
+            read_mesh(path)
+    assert io_mod._ascii_numbers(b"   \n", 0).size == 0
+
+
+def test_ascii_ply_reading_memory_is_a_few_times_the_arrays(tmp_path):
+    """Reading a 80k-face ASCII PLY holds the file, one float array of its numbers and the result, not a
+    Python string per token (about 60 bytes each, ~17x the arrays before)."""
+    n = 200
+    u, v = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1))
+    V = np.column_stack([u.ravel(), v.ravel(), (u * v).ravel()])
+    i = (np.arange(n)[:, None] * (n + 1) + np.arange(n)[None, :]).ravel()
+    F = np.concatenate([np.column_stack([i, i + 1, i + n + 2]), np.column_stack([i, i + n + 2, i + n + 1])])
+    path = tmp_path / "grid.ply"
+    write_mesh(path, V, F)
+    raw = V.nbytes + F.nbytes
+    size = path.stat().st_size
+    tracemalloc.start()
+    V2, F2 = read_mesh(path)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert np.array_equal(F2, F) and np.allclose(V2, V, rtol=0, atol=1e-15)
+    assert peak < 3 * size + 4 * raw, (peak / raw, size / raw)
