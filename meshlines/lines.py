@@ -87,6 +87,7 @@ __all__ = [
 
 SCALES = ("bbox", "edge", "feature_size", "rtsc")
 _FORMAT = "meshlines.lineset/1"
+_JSON_CHUNK = 65536  # segments per chunk of the streamed JSON writer (LineSet.to_json with a path)
 
 
 class LineSetError(ValueError):
@@ -873,11 +874,7 @@ class LineSet:
     # export / import
     def to_dict(self) -> dict[str, Any]:
         return {
-            "format": _FORMAT,
-            "n_vertices": self.n_vertices,
-            "n_faces": self.n_faces,
-            "type_names": list(self.type_names),
-            "meta": _jsonable(self.meta),
+            **self._dict_header(),
             "faces": self.faces.tolist(),
             "verts": self.verts.tolist(),
             "bary": self.bary.tolist(),
@@ -886,17 +883,43 @@ class LineSet:
             "types": self.types.tolist(),
         }
 
-    def to_json(self, path: str | os.PathLike[str] | None = None) -> str:
-        """Serialise as JSON (exact: floats are written with ``repr``); write to ``path`` if given.
+    def to_json(self, path: str | os.PathLike[str] | None = None) -> str | None:
+        """Serialise as JSON (exact: floats are written with ``repr``).
 
-        Returns the JSON text.
+        Without ``path``, returns the JSON text. With ``path``, streams the same text to that file in chunks
+        of segments and returns None: the memory needed does not grow with the number of segments (the text
+        of a whole set, built as Python lists first, took about 2.7 kB per segment).
         """
         from ._json import dumps
 
-        text = dumps(self.to_dict())  # strict JSON: a NaN strength becomes null (read back as NaN)
-        if path is not None:
-            Path(path).write_text(text)
-        return text
+        if path is None:
+            return dumps(self.to_dict())
+        arrays = ("faces", "verts", "bary", "positions", "strength", "types")
+        head = self._dict_header()
+        with open(path, "w", encoding="utf-8") as fh:
+            # byte for byte the text of dumps(self.to_dict()): the header fields, then each array as the
+            # comma-joined texts of chunks of rows
+            fh.write(dumps(head)[:-1])
+            for name in arrays:
+                a = getattr(self, name)
+                fh.write(f', "{name}": [')
+                for k in range(0, len(a), _JSON_CHUNK):
+                    if k:
+                        fh.write(", ")
+                    fh.write(dumps(a[k : k + _JSON_CHUNK].tolist())[1:-1])
+                fh.write("]")
+            fh.write("}")
+        return None
+
+    def _dict_header(self) -> dict[str, Any]:
+        """The fields of :meth:`to_dict` other than the per-segment arrays."""
+        return {
+            "format": _FORMAT,
+            "n_vertices": self.n_vertices,
+            "n_faces": self.n_faces,
+            "type_names": list(self.type_names),
+            "meta": _jsonable(self.meta),
+        }
 
     @classmethod
     def from_json(cls, source: str | os.PathLike[str], mesh: Mesh | None = None) -> LineSet:

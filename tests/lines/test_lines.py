@@ -255,7 +255,9 @@ def test_surface_points_are_valid_on_the_mesh(sphere_mesh, mixed):
 
 def test_json_round_trip_is_exact(tmp_path, sphere_mesh, mixed):
     path = tmp_path / "lines.json"
-    text = mixed.to_json(path)
+    assert mixed.to_json(path) is None  # streamed to the file
+    text = path.read_text()
+    assert text == mixed.to_json()
     back = LineSet.from_json(path, mesh=sphere_mesh)
     for name in ("faces", "verts", "bary", "positions", "strength", "types"):
         assert np.array_equal(getattr(back, name), getattr(mixed, name)), name
@@ -355,3 +357,21 @@ def test_empty_line_set_exports(tmp_path, sphere_mesh):
     ls.to_vtk(tmp_path / "e.vtk")
     back = LineSet.from_json(ls.to_json(), mesh=sphere_mesh)
     assert len(back) == 0 and back.type_names == ("ridge", "valley")
+
+
+def test_streamed_json_is_the_text_of_the_whole_set_across_chunks(tmp_path, sphere_mesh, mixed, monkeypatch):
+    """The file written in chunks of segments is byte for byte ``to_json()``'s text, for chunk sizes that
+    split the set anywhere, and for an empty set."""
+    import meshlines.lines as lines_mod
+
+    ls = mixed
+    whole = ls.to_json()
+    for chunk in (1, 2, 3, len(ls) - 1, len(ls), len(ls) + 5):
+        monkeypatch.setattr(lines_mod, "_JSON_CHUNK", max(chunk, 1))
+        path = tmp_path / f"c{chunk}.json"
+        ls.to_json(path)
+        assert path.read_text() == whole, chunk
+    empty = mixed.subset(np.zeros(0, dtype=np.int64))
+    empty.to_json(tmp_path / "empty.json")
+    assert (tmp_path / "empty.json").read_text() == empty.to_json()
+    assert len(LineSet.from_json(tmp_path / "empty.json")) == 0
