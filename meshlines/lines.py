@@ -1432,8 +1432,17 @@ def zero_crossings(
 
 
 def zero_crossings_unsigned(
-    mesh, values, directions, *, faces=None, strength=None, gate=None, max_angle=None, label="line", meta=None
-):
+    mesh: Mesh,
+    values: Any,
+    directions: Any,
+    *,
+    faces: Any = None,
+    strength: Any = None,
+    gate: Any = None,
+    max_angle: float | None = None,
+    label: str = "line",
+    meta: dict[str, Any] | None = None,
+) -> LineSet:
     """Zero set of ``e = D_d q`` for a direction field ``d`` known only up to sign (docs/feature-lines.md §3.6).
 
     Parameters
@@ -1568,7 +1577,7 @@ def _cubic_root(a, b, c, d, iterations=40):
     return 0.5 * (lo + hi)
 
 
-def hermite_crossings(mesh, faces, bary, values, gradients):
+def hermite_crossings(mesh: Mesh, faces: Any, bary: Any, values: Any, gradients: Any) -> np.ndarray:
     """Move the edge end points of zero-crossing segments to the zero of the cubic Hermite interpolant.
 
     Parameters

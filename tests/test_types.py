@@ -22,7 +22,7 @@ TYPED = {
                                  "snap_polyline", "curve_on_mesh"],
     "meshlines.io": ["read_mesh", "write_mesh"],
     "meshlines.lines": ["LineSet", "zero_crossings", "mesh_edge_lines", "length_scale", "bounding_sphere",
-                        "rtsc_feature_size", "near_boundary"],
+                        "rtsc_feature_size", "near_boundary", "zero_crossings_unsigned", "hermite_crossings"],
     "meshlines.registry": ["Entry", "register", "available", "get", "expand_grid", "config_id",
                            "parse_config_id", "select"],
     "meshlines.interop": None,
