@@ -56,7 +56,7 @@ class MeshIOError(ValueError):
         1-based line number of the problem in a text file, when known.
     """
 
-    def __init__(self, message, *, path=None, line=None):
+    def __init__(self, message: str, *, path: str | None = None, line: int | None = None) -> None:
         super().__init__(message)
         self.path = path
         self.line = line

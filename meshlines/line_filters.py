@@ -39,10 +39,17 @@ Examples
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._validation import check_in_range
 from .mesh import Mesh
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .diffgeo import DiffGeo
 
 __all__ = [
     "diffuse",
@@ -55,7 +62,7 @@ __all__ = [
 ]
 
 
-def median_edge_length(mesh):
+def median_edge_length(mesh: Mesh) -> float:
     """The median edge length (trimesh2's ``feature_size``), the unit of the ``sigma`` of this module."""
     E = mesh.edges
     return float(np.median(np.linalg.norm(mesh.V[E[:, 0]] - mesh.V[E[:, 1]], axis=1)))
@@ -89,7 +96,7 @@ def _weights(mesh, sigma, normals):
     return diags(inv) @ W, tot > 0
 
 
-def diffuse(mesh, values, sigma, *, normals=None):
+def diffuse(mesh: Mesh, values: ArrayLike, sigma: float, *, normals: ArrayLike | None = None) -> np.ndarray:
     """Gaussian neighbourhood average of per-vertex ``values`` (n,) or (n, k) with ``σ = sigma`` median edge
     lengths (see the module docstring); ``sigma = 0`` returns a copy."""
     if not isinstance(mesh, Mesh):
@@ -106,14 +113,14 @@ def diffuse(mesh, values, sigma, *, normals=None):
     return out
 
 
-def smooth_mesh(mesh, sigma=0.5):
+def smooth_mesh(mesh: Mesh, sigma: float = 0.5) -> Mesh:
     """The mesh with positions diffused over ``σ = sigma`` median edge lengths (rtsc's ``filter_mesh``)."""
     if not isinstance(mesh, Mesh):
         raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
     return Mesh(diffuse(mesh, mesh.V, sigma), mesh.F, name=mesh.name, **_mesh_kwargs(mesh))
 
 
-def diffuse_normals(mesh, sigma=0.5):
+def diffuse_normals(mesh: Mesh, sigma: float = 0.5) -> np.ndarray:
     """Unit vertex normals diffused over ``σ = sigma`` median edge lengths (rtsc's ``filter_normals``)."""
     from .diffgeo import DiffGeo
 
@@ -122,7 +129,7 @@ def diffuse_normals(mesh, sigma=0.5):
     return np.divide(N, nrm, out=np.zeros_like(N), where=nrm > 0)
 
 
-def diffuse_curvature(geo, sigma=0.5):
+def diffuse_curvature(geo: DiffGeo, sigma: float = 0.5) -> np.ndarray:
     """The curvature tensor ``(A, B, C)`` of ``geo`` (a :class:`~meshlines.diffgeo.DiffGeo`) in its vertex
     frames, diffused over ``σ = sigma`` median edge lengths as ambient tensors (see the module docstring)."""
     u, v = geo.frames
@@ -144,7 +151,7 @@ def diffuse_curvature(geo, sigma=0.5):
     )
 
 
-def diffuse_derivative(geo, sigma=0.5):
+def diffuse_derivative(geo: DiffGeo, sigma: float = 0.5) -> np.ndarray:
     """The curvature-derivative tensor ``(a, b, c, d)`` of ``geo`` in its vertex frames, diffused over
     ``σ = sigma`` median edge lengths as an ambient symmetric cubic form (see the module docstring)."""
     u, v = geo.frames
@@ -187,7 +194,9 @@ def _mesh_kwargs(mesh):
     return {} if getattr(mesh, "manifold_checked", True) else {"allow_nonmanifold": True}
 
 
-def filtered(mesh, *, smooth=0.0, normals=0.0, curvature=0.0, derivative=0.0):
+def filtered(
+    mesh: Mesh, *, smooth: float = 0.0, normals: float = 0.0, curvature: float = 0.0, derivative: float = 0.0
+) -> Mesh:
     """A copy of ``mesh`` prepared for line extraction by rtsc's four filters, in rtsc's order.
 
     Parameters

@@ -30,9 +30,20 @@ Examples
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any, Sequence
 
 from .geometry import unfold_point
 from .surface_curve import EDGE, SurfacePoint, point_faces
+
+if TYPE_CHECKING:
+    from .mesh import Mesh
+
+#: a point of the developed strip
+XY = tuple[float, float]
+#: a portal as ``(left_vertex, left_xy, right_vertex, right_xy)``
+Portal = tuple[int, XY, int, XY]
+#: a bend of the path as ``(portal index, vertex, xy)``
+Bend = tuple[int, int | None, XY]
 
 __all__ = ["strip_faces", "unfold_strip", "funnel", "strip_shortest_path", "sleeve_shortest_path"]
 
@@ -43,7 +54,9 @@ def _edge_faces(mesh, u, w):
     return {int(f) for f in mesh.edge_faces[mesh.edge_id(u, w)] if f >= 0}
 
 
-def strip_faces(mesh, a, edges, b):
+def strip_faces(
+    mesh: Mesh, a: SurfacePoint, edges: Sequence[Sequence[int]], b: SurfacePoint
+) -> list[int] | None:
     """Faces T_0 … T_m of the strip whose portals are ``edges`` (m mesh edges as vertex pairs, in order)
     from anchor ``a`` to anchor ``b``, or None when they do not form a strip: a boundary edge, two
     consecutive portals not sharing exactly one face, or an anchor outside its end triangle.
@@ -54,7 +67,7 @@ def strip_faces(mesh, a, edges, b):
     fs = [_edge_faces(mesh, u, w) for u, w in edges]
     if any(len(f) != 2 for f in fs):
         return None
-    faces = [None] * (m + 1)
+    faces: list[Any] = [None] * (m + 1)  # every slot is set to a face id before it is returned
     for i in range(1, m):
         common = fs[i - 1] & fs[i]
         if len(common) != 1:
@@ -103,7 +116,9 @@ def _place(P, Q, dp, dq, other):
     return (P[0] + x * ux - y * uy, P[1] + x * uy + y * ux)
 
 
-def unfold_strip(mesh, a, edges, faces, b):
+def unfold_strip(
+    mesh: Mesh, a: SurfacePoint, edges: Sequence[Sequence[int]], faces: Sequence[int], b: SurfacePoint
+) -> tuple[XY, XY, list[Portal]]:
     """Develop the strip (portals ``edges``, triangles ``faces`` from :func:`strip_faces`) into the plane.
 
     Returns ``(A, B, portals)``: the 2D images of the anchors, and per portal
@@ -140,7 +155,7 @@ def _cross(o, p, q):
     return (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0])
 
 
-def funnel(A, B, portals):
+def funnel(A: XY, B: XY, portals: Sequence[Portal]) -> list[Bend]:
     """Bends of the shortest path from A to B through the portals, as ``(portal index, vertex, xy)``.
 
     The funnel is the pair of chains from the current apex to the tightest left and right portal end points
@@ -148,7 +163,10 @@ def funnel(A, B, portals):
     (apex), and the scan restarts after the portal where the tip was found.
     """
     ends = list(portals) + [(None, B, None, B)]
-    bends = []
+    bends: list[Bend] = []
+    apex_v: int | None
+    left_v: int | None
+    right_v: int | None
     apex, apex_i, apex_v = A, -1, None
     left, left_i, left_v = A, -1, None
     right, right_i, right_v = A, -1, None
@@ -199,7 +217,9 @@ def _param_on(U, W, S, E):
     return min(max(t, 0.0), 1.0)
 
 
-def strip_shortest_path(mesh, a, edges, b):
+def strip_shortest_path(
+    mesh: Mesh, a: SurfacePoint, edges: Sequence[Sequence[int]], b: SurfacePoint
+) -> list[SurfacePoint] | None:
     """Shortest path from ``a`` to ``b`` through the strip with portals ``edges``: per portal the surface
     point where the path crosses it (an edge point, or a vertex point where it passes through a portal end
     point: at a bend, or within ε_s of it), or None if the portals do not form a strip.
@@ -237,7 +257,9 @@ def strip_shortest_path(mesh, a, edges, b):
     return out
 
 
-def sleeve_shortest_path(mesh, a, run, b):
+def sleeve_shortest_path(
+    mesh: Mesh, a: SurfacePoint, run: Sequence[SurfacePoint], b: SurfacePoint
+) -> list[tuple[SurfacePoint, list[int]]] | None:
     """Shortest path from ``a`` to ``b`` inside the strip crossed by ``run`` (edge points), as a list of
     ``(SurfacePoint, [indices of the run points it replaces])``, or None if the run is not a strip.
 
@@ -248,7 +270,7 @@ def sleeve_shortest_path(mesh, a, run, b):
     crossing = strip_shortest_path(mesh, a, [p.verts for p in run], b)
     if crossing is None:
         return None
-    out = []
+    out: list[tuple[SurfacePoint, list[int]]] = []
     for i, sp in enumerate(crossing):
         if sp == a or sp == b:
             continue
