@@ -53,7 +53,7 @@ Examples
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple, cast
 
 import numpy as np
 from scipy.ndimage import maximum_filter
@@ -63,6 +63,9 @@ from .camera import Camera
 from .diffgeo import DiffGeo
 from .lines import LineSet, LineSetError
 from .mesh import Mesh
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["DepthMap", "Visibility", "split_visibility", "visible_segments", "METHODS"]
 
@@ -332,7 +335,15 @@ class DepthMap:
     [True, False]
     """
 
-    def __init__(self, depth, camera, supersample, *, uncertainty=None, method="raycast"):
+    def __init__(
+        self,
+        depth: ArrayLike,
+        camera: Camera,
+        supersample: int,
+        *,
+        uncertainty: ArrayLike | None = None,
+        method: str = "raycast",
+    ) -> None:
         self.camera = _check_camera(camera)
         self.supersample = check_int(supersample, name="supersample", minimum=1, maximum=16)
         depth = np.asarray(depth, dtype=np.float64)
@@ -353,7 +364,7 @@ class DepthMap:
         self.method = str(method)
 
     @classmethod
-    def build(cls, mesh, camera, *, method="raycast", supersample=2):
+    def build(cls, mesh: Mesh, camera: Camera, *, method: str = "raycast", supersample: int = 2) -> DepthMap:
         """The depth map of ``mesh`` seen by ``camera``.
 
         Parameters
@@ -390,13 +401,20 @@ class DepthMap:
         depth, quant = _depth_buffer_depth(mesh, camera, s)
         return cls(depth, camera, s, uncertainty=quant, method=method)
 
-    def footprint(self, depth):
+    def footprint(self, depth: ArrayLike) -> np.ndarray:
         """World size of one sample at ``depth`` (an array of distances along the viewing direction)."""
         z = np.asarray(depth, dtype=np.float64)
         fl = self.camera.focal_length * self.supersample
         return np.full_like(z, 1.0 / fl) if self.camera.parallel else np.abs(z) / fl
 
-    def visible(self, points, normals=None, *, tolerance=1.0, offset=1.0):
+    def visible(
+        self,
+        points: ArrayLike,
+        normals: ArrayLike | None = None,
+        *,
+        tolerance: float = 1.0,
+        offset: float = 1.0,
+    ) -> np.ndarray:
         """(k,) bool: whether each of ``points`` (on or near the surface) is seen by the camera.
 
         Parameters
@@ -429,7 +447,17 @@ class DepthMap:
         return out
 
     @classmethod
-    def visible_tiled(cls, mesh, camera, points, normals=None, *, supersample=2, tolerance=1.0, offset=1.0):
+    def visible_tiled(
+        cls,
+        mesh: Mesh,
+        camera: Camera,
+        points: ArrayLike,
+        normals: ArrayLike | None = None,
+        *,
+        supersample: int = 2,
+        tolerance: float = 1.0,
+        offset: float = 1.0,
+    ) -> np.ndarray:
         """:meth:`visible` of the ``"raycast"`` map of ``mesh``, computed tile by tile: the same answers bit
         for bit, in memory independent of the image size.
 
@@ -629,18 +657,18 @@ def _runs(flag, seg, sub, n_sub):
 
 
 def split_visibility(
-    mesh,
-    lineset,
-    camera,
+    mesh: Mesh,
+    lineset: LineSet,
+    camera: Camera,
     *,
-    method="raycast",
-    supersample=2,
-    step=0.5,
-    tolerance=1.0,
-    offset=1.0,
-    cull="closed",
-    depth_map=None,
-):
+    method: str = "raycast",
+    supersample: int = 2,
+    step: float = 0.5,
+    tolerance: float = 1.0,
+    offset: float = 1.0,
+    cull: str = "closed",
+    depth_map: DepthMap | None = None,
+) -> Visibility:
     """Split the segments of ``lineset`` into the parts ``camera`` sees and the parts it does not.
 
     Parameters
@@ -731,10 +759,11 @@ def split_visibility(
         ):
             raise ValueError("depth_map: does not match the camera's image size")
     check_choice(method, METHODS, name="method")
-    s = _check_supersample(camera, supersample) if tiled else depth_map.supersample
+    # cast: depth_map is built above unless tiled (a narrowing mypy cannot follow)
+    s = _check_supersample(camera, supersample) if tiled else cast(DepthMap, depth_map).supersample
     meta = dict(lineset.meta)
     meta["visibility"] = {
-        "method": "raycast" if tiled else depth_map.method,
+        "method": "raycast" if tiled else cast(DepthMap, depth_map).method,  # cast: as for s
         "supersample": s,
         "step": step,
         "tolerance": float(tolerance),
@@ -770,7 +799,7 @@ def split_visibility(
     if tiled:
         flag = DepthMap.visible_tiled(mesh, camera, P, N, supersample=s, tolerance=tolerance, offset=offset)
     else:
-        flag = depth_map.visible(P, N, tolerance=tolerance, offset=offset)
+        flag = cast(DepthMap, depth_map).visible(P, N, tolerance=tolerance, offset=offset)  # cast: as for s
     if cull != "none":
         cand = np.ones(k, dtype=bool) if cull == "all" else _closed_faces(mesh)[lineset.faces]
         cand &= ~_on_contour_generator(mesh, lineset, camera, VN)
@@ -799,7 +828,7 @@ def split_visibility(
     return Visibility(*out)
 
 
-def visible_segments(mesh, lineset, camera, **kwargs):
+def visible_segments(mesh: Mesh, lineset: LineSet, camera: Camera, **kwargs: Any) -> LineSet:
     """The parts of ``lineset`` that ``camera`` sees: ``split_visibility(...).visible``.
 
     Takes the keywords of :func:`split_visibility`.
