@@ -64,13 +64,18 @@ True
 from __future__ import annotations
 
 from functools import cached_property
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Callable, NamedTuple, TypeVar, cast
 
 import numpy as np
 import scipy.sparse as sp
 
 from ._validation import check_choice
 from .mesh import Mesh
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+_T = TypeVar("_T")
 
 __all__ = [
     "DiffGeo",
@@ -129,7 +134,7 @@ def _normalize(a):
     return np.divide(a, n, out=np.zeros_like(a), where=n > _EPS)
 
 
-def rotate_between(vec, a, b):
+def rotate_between(vec: ArrayLike, a: ArrayLike, b: ArrayLike) -> np.ndarray:
     """Apply to ``vec`` the smallest rotation that takes unit vector ``a`` to unit vector ``b``.
 
     Parameters
@@ -163,7 +168,7 @@ def rotate_between(vec, a, b):
     return out
 
 
-def quadratic_form(II, x, y):
+def quadratic_form(II: np.ndarray, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
     """``II(w, w)`` for ``w = (x, y)`` in the frame of ``II = (A, B, C)``: ``A x² + 2 B x y + C y²``."""
     A, B, C = II[..., 0], II[..., 1], II[..., 2]
     return A * x * x + 2.0 * B * x * y + C * y * y
@@ -183,7 +188,7 @@ def _trilinear(Cabcd, u, v, w):
     )
 
 
-def change_cubic_basis(Cabcd, e0, e1):
+def change_cubic_basis(Cabcd: np.ndarray, e0: np.ndarray, e1: np.ndarray) -> np.ndarray:
     """Entries ``(a, b, c, d)`` of a symmetric 2-D 3-tensor in a new basis ``(e0, e1)``.
 
     ``e0`` and ``e1`` (..., 2) are the new basis vectors in coordinates of the old basis; the new entries are
@@ -206,13 +211,13 @@ def change_cubic_basis(Cabcd, e0, e1):
     )
 
 
-def cubic_form(Cabcd, x, y):
+def cubic_form(Cabcd: np.ndarray, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
     """``C(w, w, w) = a x³ + 3 b x² y + 3 c x y² + d y³`` for ``w = (x, y)`` in the frame of ``C``."""
     a, b, c, d = Cabcd[..., 0], Cabcd[..., 1], Cabcd[..., 2], Cabcd[..., 3]
     return a * x**3 + 3.0 * b * x * x * y + 3.0 * c * x * y * y + d * y**3
 
 
-def demarcating_direction(Cabcd):
+def demarcating_direction(Cabcd: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """The unit direction ``g = argmax_{|w|=1} C(w, w, w)`` per row (docs/feature-lines.md §4.7), in the frame of ``C``.
 
     Parameters
@@ -289,7 +294,7 @@ def demarcating_direction(Cabcd):
     return np.mod(phi, 2 * np.pi), np.maximum(cmax, 0.0)
 
 
-def face_orientation_signs(directions, F):
+def face_orientation_signs(directions: ArrayLike, F: ArrayLike) -> np.ndarray:
     """Signs that orient an unsigned per-vertex direction field consistently inside each face.
 
     Parameters
@@ -362,12 +367,12 @@ def _angles_arg(mesh):
     return _arg(ca if ca is not None else np.empty((0, 3)))
 
 
-def _mesh_cached(fn):
+def _mesh_cached(fn: Callable[[DiffGeo], _T]) -> property:
     """Like ``cached_property``, but stored in ``mesh._cache`` so that every :class:`DiffGeo` of a mesh (any
     normal weighting) shares quantities that depend on the vertex positions only."""
     key = "diffgeo." + fn.__name__
 
-    def getter(self):
+    def getter(self: DiffGeo) -> _T:
         cache = self.mesh._cache
         if key not in cache:
             cache[key] = fn(self)
@@ -375,6 +380,7 @@ def _mesh_cached(fn):
 
     getter.__doc__ = fn.__doc__
     getter.__name__ = fn.__name__
+    getter.__annotations__ = dict(fn.__annotations__)  # the property's type is that of the quantity
     return property(getter)
 
 
@@ -431,7 +437,7 @@ class DiffGeo:
 
     _kernels = True  # compiled kernels (False: the numpy reference implementation)
 
-    def __init__(self, mesh, *, normals="corrected"):
+    def __init__(self, mesh: Mesh, *, normals: str | ArrayLike = "corrected") -> None:
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
         self.mesh = mesh
@@ -449,7 +455,7 @@ class DiffGeo:
             self._explicit_normals = _normalize(N)
 
     @classmethod
-    def of(cls, mesh, *, normals="corrected"):
+    def of(cls, mesh: Mesh, *, normals: str = "corrected") -> DiffGeo:
         """The :class:`DiffGeo` of ``mesh`` for a named normal weighting, cached in ``mesh._cache``."""
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
@@ -467,7 +473,7 @@ class DiffGeo:
     # ----------------------------------------------------------------------------------------------------
     # normals, frames, areas
     @cached_property
-    def normals(self):
+    def normals(self) -> np.ndarray:
         """(n, 3) unit vertex normals (zero for unreferenced vertices)."""
         if self._explicit_normals is not None:
             return _ro(self._explicit_normals)
@@ -524,7 +530,7 @@ class DiffGeo:
         return K.corrected_normals(V, F, Nf, ang, N1, u1, v1, II1)
 
     @cached_property
-    def frames(self):
+    def frames(self) -> tuple[np.ndarray, np.ndarray]:
         """``(u, v)``: two (n, 3) arrays, an orthonormal tangent frame per vertex with ``u × v = n``.
 
         ``u`` is the normalised ``n × a`` where ``a`` is the coordinate axis least aligned with ``n`` (a
@@ -554,7 +560,7 @@ class DiffGeo:
         return _ro(CA), cache["diffgeo.vertex_areas"], cache["diffgeo.corner_weights"]
 
     @_mesh_cached
-    def corner_areas(self):
+    def corner_areas(self) -> np.ndarray:
         """(m, 3) mixed Voronoi area of each face at each corner (Meyer et al., docs/feature-lines.md §3.1)."""
         if self._kernels:
             return self._voronoi_compiled()[0]
@@ -579,12 +585,13 @@ class DiffGeo:
             # corner k: the edge k-i is opposite corner j, the edge k-j opposite corner i
             vor[:, k] = (l2[:, j] * cot[:, j] + l2[:, i] * cot[:, i]) / 8.0
         obtuse = ang > np.pi / 2
-        any_obtuse = obtuse.any(axis=1)
+        # cast: .any(axis=1) of a 2-D array is an array (numpy's stubs also allow a scalar)
+        any_obtuse = cast(np.ndarray, obtuse.any(axis=1))
         out = np.where(any_obtuse[:, None], np.where(obtuse, area[:, None] / 2, area[:, None] / 4), vor)
         return _ro(out)
 
     @_mesh_cached
-    def vertex_areas(self):
+    def vertex_areas(self) -> np.ndarray:
         """(n,) mixed Voronoi area ``A_i`` of each vertex (they sum to the surface area)."""
         if self._kernels:
             return self._voronoi_compiled()[1]
@@ -595,7 +602,7 @@ class DiffGeo:
         return _ro(A)
 
     @_mesh_cached
-    def corner_weights(self):
+    def corner_weights(self) -> np.ndarray:
         """(m, 3) weights ``ω_{f,i} = A_{f,i} / A_i``; they sum to 1 over the faces around each vertex."""
         if self._kernels:
             return self._voronoi_compiled()[2]
@@ -605,7 +612,7 @@ class DiffGeo:
     # ----------------------------------------------------------------------------------------------------
     # operators
     @_mesh_cached
-    def cotan_laplacian(self):
+    def cotan_laplacian(self) -> sp.csr_matrix:
         """(n, n) sparse symmetric cotangent matrix ``L`` (negative semi-definite, libigl's convention).
 
         ``L_ij = (cot α_ij + cot β_ij) / 2`` for an edge ``ij`` and ``L_ii = −Σ_j L_ij``; the Laplace-Beltrami
@@ -628,11 +635,11 @@ class DiffGeo:
         return L.tocsr()
 
     @_mesh_cached
-    def mass_matrix(self):
+    def mass_matrix(self) -> sp.csr_matrix:
         """(n, n) sparse diagonal matrix of the mixed Voronoi areas."""
         return sp.diags(self.vertex_areas).tocsr()
 
-    def laplace_beltrami(self, values):
+    def laplace_beltrami(self, values: ArrayLike) -> np.ndarray:
         """``(Δs)_i = (1/A_i) (L s)_i`` for a per-vertex field (n,) or fields (n, c) (docs/feature-lines.md §3.5).
 
         Equivalent to docs/feature-lines.md §3.5's ``(1/(2A_i)) Σ_j (cot α_ij + cot β_ij)(s_j − s_i)``; zero where
@@ -702,7 +709,7 @@ class DiffGeo:
             out[:, k] = _cross(N, e) * inv[:, None]
         return out
 
-    def face_gradient(self, values):
+    def face_gradient(self, values: ArrayLike) -> np.ndarray:
         """Constant gradient of the linear interpolant of a per-vertex field in each face (docs/feature-lines.md §3.4).
 
         Parameters
@@ -730,7 +737,7 @@ class DiffGeo:
             return np.einsum("fk,fkj->fj", sf, P)
         return np.einsum("fkc,fkj->fcj", sf, P)
 
-    def corner_gradient(self, values):
+    def corner_gradient(self, values: ArrayLike) -> np.ndarray:
         """Per-face gradient of per-corner values ``(m, 3)``, for fields that are only consistent inside a
         face (e.g. after :func:`face_orientation_signs`); see :meth:`face_gradient`."""
         s = np.asarray(values, dtype=np.float64)
@@ -740,7 +747,7 @@ class DiffGeo:
             )
         return np.einsum("fk,fkj->fj", s, self._face_edge_perp)
 
-    def face_to_vertex(self, face_vectors):
+    def face_to_vertex(self, face_vectors: ArrayLike) -> np.ndarray:
         """Voronoi-weighted average of per-face tangent vectors, each rotated into the vertex tangent plane.
 
         ``X_i = Σ_{f∋i} ω_{f,i} R_{f→i} X_f`` with ``R_{f→i}`` the rotation taking ``N_f`` to ``n_i``
@@ -761,7 +768,7 @@ class DiffGeo:
                 out[:, j] += np.bincount(F[:, k], weights=R[:, j], minlength=m.n_vertices)
         return out
 
-    def vertex_average(self, face_values):
+    def vertex_average(self, face_values: ArrayLike) -> np.ndarray:
         """Voronoi-weighted average ``x_i = Σ_{f∋i} ω_{f,i} x_f`` of per-face (m,) or per-corner (m, 3) data.
 
         Examples
@@ -783,7 +790,7 @@ class DiffGeo:
             raise ValueError(f"face_values: expected shape ({m.n_faces},) or ({m.n_faces}, 3), got {x.shape}")
         return self._accumulate(x[:, :, None])[:, 0]
 
-    def vertex_gradient(self, values):
+    def vertex_gradient(self, values: ArrayLike) -> np.ndarray:
         """Per-vertex gradient of a per-vertex field (n,) -> (n, 3), tangent to the vertex normal
         (docs/feature-lines.md §3.4).
 
@@ -855,7 +862,7 @@ class DiffGeo:
     # ----------------------------------------------------------------------------------------------------
     # curvature (Rusinkiewicz 2004)
     @cached_property
-    def face_curvature_tensors(self):
+    def face_curvature_tensors(self) -> np.ndarray:
         """(m, 3) per-face second fundamental form ``(e, f, g)`` in the face frame (docs/feature-lines.md §3.2 step 3).
 
         The face frame is ``t = e_0/|e_0|``, ``b = N_f × t`` with ``e_0 = p_2 − p_1``. The three edges give
@@ -880,7 +887,7 @@ class DiffGeo:
         return _ro(_solve_batched(M, r))
 
     @cached_property
-    def curvature_tensor(self):
+    def curvature_tensor(self) -> np.ndarray:
         """(n, 3) per-vertex ``II = (A, B, C)`` in the vertex frame :attr:`frames` (docs/feature-lines.md §3.2 step
         4)."""
         if self._kernels:
@@ -920,7 +927,7 @@ class DiffGeo:
         return H + r, H - r, theta
 
     @cached_property
-    def principal(self):
+    def principal(self) -> Principal:
         """:class:`Principal` ``(k1, k2, d1, d2)``: signed ``k1 ≥ k2`` and unit directions, ``d2 = n ×
         d1``."""
         if self._kernels:
@@ -943,7 +950,7 @@ class DiffGeo:
         return type(self).principal.func(self)
 
     @cached_property
-    def dominant(self):
+    def dominant(self) -> Dominant:
         """:class:`Dominant` ``(kappa1, kappa2, dir1, dir2)`` with ``|kappa1| ≥ |kappa2|``, ``dir2 = n ×
         dir1``."""
         k1, k2, d1, d2 = self._principal_values()
@@ -956,24 +963,24 @@ class DiffGeo:
         return Dominant(_ro(kap1), _ro(kap2), _ro(e1), _ro(e2))
 
     @cached_property
-    def mean_curvature(self):
+    def mean_curvature(self) -> np.ndarray:
         """(n,) ``H = (k1 + k2)/2`` (+1/R on a sphere with outward normals)."""
         A, _, C = self.curvature_tensor.T
         return _ro(0.5 * (A + C))
 
     @cached_property
-    def gaussian_curvature(self):
+    def gaussian_curvature(self) -> np.ndarray:
         """(n,) ``K = k1 k2`` from the tensor (not the angle defect)."""
         A, B, C = self.curvature_tensor.T
         return _ro(A * C - B * B)
 
-    def tangent_coordinates(self, W):
+    def tangent_coordinates(self, W: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Coordinates ``(x, y)`` of per-vertex vectors ``W`` (n, 3) in the vertex frames (projects onto the
         tangent plane)."""
         u, v = self.frames
         return _dot(W, u), _dot(W, v)
 
-    def normal_curvature(self, W):
+    def normal_curvature(self, W: ArrayLike) -> np.ndarray:
         """``II(w, w)`` per vertex for vectors ``W`` (n, 3); not normalised (scales with ``|w_t|²``)."""
         x, y = self.tangent_coordinates(np.asarray(W, dtype=float))
         return quadratic_form(self.curvature_tensor, x, y)
@@ -981,7 +988,7 @@ class DiffGeo:
     # ----------------------------------------------------------------------------------------------------
     # curvature derivative
     @cached_property
-    def face_derivative_tensors(self):
+    def face_derivative_tensors(self) -> np.ndarray:
         """(m, 4) per-face ``C = (a, b, c, d)`` in the face frame (docs/feature-lines.md §3.3).
 
         The vertex tensors are re-expressed in the face frame; for each edge the difference
@@ -1025,7 +1032,7 @@ class DiffGeo:
         return _ro(_solve_batched(M, r))
 
     @cached_property
-    def derivative_tensor(self):
+    def derivative_tensor(self) -> np.ndarray:
         """(n, 4) per-vertex ``C = (a, b, c, d)`` in the vertex frame :attr:`frames` (docs/feature-lines.md §3.3)."""
         if self._kernels:
             m = self.mesh
@@ -1045,7 +1052,7 @@ class DiffGeo:
         return _ro(self._accumulate(change_cubic_basis(Cf, U, W)))
 
     @cached_property
-    def derivative_principal(self):
+    def derivative_principal(self) -> np.ndarray:
         """(n, 4) ``C`` in the signed principal frame ``(d1, d2)``: ``a = D_{d1} k1``, ``d = D_{d2} k2``."""
         return self._derivative_principal()
 
@@ -1060,7 +1067,7 @@ class DiffGeo:
         return _ro(change_cubic_basis(self.derivative_tensor, e0, e1))
 
     @cached_property
-    def dominant_derivative(self):
+    def dominant_derivative(self) -> np.ndarray:
         """(n,) ``D_{dir1} kappa1 = C(dir1, dir1, dir1)`` for the dominant curvature (sign follows
         ``dir1``)."""
         swap = self.__dict__.get("_dominant_swap")  # left by dominant
@@ -1089,7 +1096,7 @@ class DiffGeo:
             out[sl] = np.where(swap[sl], _trilinear(Cs, e1, e1, e1), _trilinear(Cs, e0, e0, e0))
         return _ro(out)
 
-    def transport_derivative_tensor(self, src, dst):
+    def transport_derivative_tensor(self, src: ArrayLike, dst: ArrayLike) -> np.ndarray:
         """Derivative tensors of vertices ``src`` re-expressed in the frames of vertices ``dst``.
 
         ``src`` and ``dst`` are paired arrays of vertex ids.
@@ -1107,7 +1114,7 @@ class DiffGeo:
         e1 = np.stack([_dot(v[dst], us), _dot(v[dst], vs)], axis=-1)
         return change_cubic_basis(self.derivative_tensor[src], e0, e1)
 
-    def curvature_change(self, W):
+    def curvature_change(self, W: ArrayLike) -> np.ndarray:
         """``C(w, w, w)`` per vertex for vectors ``W`` (n, 3) (projected to the tangent plane, not
         normalised)."""
         x, y = self.tangent_coordinates(np.asarray(W, dtype=float))

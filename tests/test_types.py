@@ -41,6 +41,7 @@ TYPED = {
     "meshlines.sleeve": None,
     "meshlines.line_filters": None,
     "meshlines.visibility": ["DepthMap", "split_visibility", "visible_segments"],
+    "meshlines.diffgeo": None,
     "meshlines.reports": None,
     "meshlines.methods": ["smooth_curve", "CurveSmoother", "SmoothingResult"],
     "meshlines.studies": ["run_study", "load_results", "to_pandas", "export_csv", "export_parquet",
