@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -26,6 +26,9 @@ from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
 
 from .lines_presets import preset_params
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "apparent_ridges",
@@ -474,7 +477,7 @@ def _edge_bary(F, f, lam, j, out, s, end):
         out[s, end, j], out[s, end, j1] = t, 1.0 - t
 
 
-_COMPILED = {}
+_COMPILED: dict[str, Any] = {}  # kernel name -> compiled dispatcher
 
 
 def _jit(fn):
@@ -604,7 +607,7 @@ class ApparentRidgeSolver:
     (0.5, 1)
     """
 
-    def __init__(self, mesh):
+    def __init__(self, mesh: Mesh) -> None:
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
         self.mesh = mesh
@@ -613,11 +616,11 @@ class ApparentRidgeSolver:
         # centroid (invariant under rigid motions, covariant under scaling)
         P = mesh.V[mesh.is_referenced]
         self.q0 = 1.0 / max(float(np.linalg.norm(P - P.mean(axis=0), axis=1).max()), 1e-300)
-        self._boundary = {}
-        self._scales = {}
+        self._boundary: dict[int, np.ndarray] = {}
+        self._scales: dict[str, float] = {}
 
     @classmethod
-    def of(cls, mesh):
+    def of(cls, mesh: Mesh) -> ApparentRidgeSolver:
         """The solver of ``mesh``, cached in ``mesh._cache``."""
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh: expected meshlines.Mesh, got {type(mesh).__name__}")
@@ -630,7 +633,9 @@ class ApparentRidgeSolver:
     def __repr__(self):
         return f"ApparentRidgeSolver({self.mesh!r})"
 
-    def curvature(self, *, view=(0.0, 0.0, 1.0), camera=None):
+    def curvature(
+        self, *, view: ArrayLike = (0.0, 0.0, 1.0), camera: ArrayLike | None = None
+    ) -> ViewDependentCurvature:
         """The :class:`ViewDependentCurvature` for one view, see :func:`view_dependent_curvature`."""
         v, eye = _view_args(view, camera)
         geo, n = self.geo, self.mesh.n_vertices
@@ -650,7 +655,7 @@ class ApparentRidgeSolver:
             *out,
             Vv,
         )
-        return ViewDependentCurvature(*out, Vv)
+        return ViewDependentCurvature(*out, Vv)  # type: ignore[call-arg]  # out: the first six fields
 
     def _lean_curvature(self, v, eye):
         """The ``q1``, ``tangent`` and ``ndotv`` of :meth:`curvature` (the same numbers, by
@@ -664,7 +669,13 @@ class ApparentRidgeSolver:
         )  # fmt: skip
         return ViewDependentCurvature(q1, None, None, T, cth, None, None)
 
-    def fields(self, *, view=(0.0, 0.0, 1.0), camera=None, derivative="gradient"):
+    def fields(
+        self,
+        *,
+        view: ArrayLike = (0.0, 0.0, 1.0),
+        camera: ArrayLike | None = None,
+        derivative: str = "gradient",
+    ) -> ApparentRidgeFields:
         """The :class:`ApparentRidgeFields` for one view, see :func:`apparent_ridge_fields`."""
         check_choice(derivative, _DERIVATIVES, name="derivative")
         vc = self.curvature(view=view, camera=camera)
@@ -729,16 +740,16 @@ class ApparentRidgeSolver:
     def lines(
         self,
         *,
-        view=(0.0, 0.0, 1.0),
-        camera=None,
-        threshold=5.0,
-        scale="bbox",
-        min_integral=1.0,
-        derivative="gradient",
-        maximum_test=True,
-        cull_backfaces=False,
-        boundary_rings=2,
-    ):
+        view: ArrayLike = (0.0, 0.0, 1.0),
+        camera: ArrayLike | None = None,
+        threshold: float = 5.0,
+        scale: str | float = "bbox",
+        min_integral: float = 1.0,
+        derivative: str = "gradient",
+        maximum_test: bool = True,
+        cull_backfaces: bool = False,
+        boundary_rings: int = 2,
+    ) -> LineSet:
         """Apparent ridges for one view, see :func:`apparent_ridges` (same parameters)."""
         mesh = self.mesh
         v, eye = _view_args(view, camera)
@@ -805,7 +816,9 @@ class ApparentRidgeSolver:
 # public functions
 
 
-def view_dependent_curvature(mesh, *, view=(0.0, 0.0, 1.0), camera=None):
+def view_dependent_curvature(
+    mesh: Mesh, *, view: ArrayLike = (0.0, 0.0, 1.0), camera: ArrayLike | None = None
+) -> ViewDependentCurvature:
     """The view-dependent shape operator ``Q = S P⁻¹`` per vertex, its largest singular value ``q1`` and the
     screen direction ``t1`` that attains it (docs/feature-lines.md §4.5).
 
@@ -866,7 +879,13 @@ def view_dependent_curvature(mesh, *, view=(0.0, 0.0, 1.0), camera=None):
     return ApparentRidgeSolver.of(mesh).curvature(view=view, camera=camera)
 
 
-def apparent_ridge_fields(mesh, *, view=(0.0, 0.0, 1.0), camera=None, derivative="gradient"):
+def apparent_ridge_fields(
+    mesh: Mesh,
+    *,
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    derivative: str = "gradient",
+) -> ApparentRidgeFields:
     """The view-dependent curvature and its screen-space derivative ``D_{t1} q1`` per vertex.
 
     Parameters
@@ -936,19 +955,19 @@ def apparent_ridge_fields(mesh, *, view=(0.0, 0.0, 1.0), camera=None, derivative
 
 
 def apparent_ridges(
-    mesh,
+    mesh: Mesh,
     *,
-    view=(0.0, 0.0, 1.0),
-    camera=None,
-    threshold=5.0,
-    scale="bbox",
-    min_integral=1.0,
-    derivative="gradient",
-    maximum_test=True,
-    cull_backfaces=False,
-    boundary_rings=2,
-    preset=None,
-):
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    threshold: float = 5.0,
+    scale: str | float = "bbox",
+    min_integral: float = 1.0,
+    derivative: str = "gradient",
+    maximum_test: bool = True,
+    cull_backfaces: bool = False,
+    boundary_rings: int = 2,
+    preset: str | None = None,
+) -> LineSet:
     """Apparent ridges of ``mesh`` for a view: ``D_{t1} q1 = 0`` where ``q1`` is a maximum across the line.
 
     Parameters
@@ -1074,5 +1093,5 @@ class ApparentRidges(_Entry):
         "preset": None,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return apparent_ridges(mesh, **self.check_params(params))

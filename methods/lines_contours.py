@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from meshlines._validation import check_choice, check_vec3
@@ -9,6 +11,9 @@ from meshlines.diffgeo import DiffGeo
 from meshlines.lines import LineSet, mesh_edge_lines, zero_crossings
 from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["contours", "view_vectors", "front_facing", "Contours"]
 
@@ -29,7 +34,9 @@ def _camera(view, camera):
     return v / nv, None
 
 
-def view_vectors(points, *, view=(0.0, 0.0, 1.0), camera=None):
+def view_vectors(
+    points: ArrayLike, *, view: ArrayLike = (0.0, 0.0, 1.0), camera: ArrayLike | None = None
+) -> np.ndarray:
     """Unit vectors from ``points`` towards the viewer.
 
     Parameters
@@ -59,7 +66,9 @@ def view_vectors(points, *, view=(0.0, 0.0, 1.0), camera=None):
     return np.divide(d, n, out=np.zeros_like(d), where=n > 0)
 
 
-def front_facing(mesh, *, view=(0.0, 0.0, 1.0), camera=None):
+def front_facing(
+    mesh: Mesh, *, view: ArrayLike = (0.0, 0.0, 1.0), camera: ArrayLike | None = None
+) -> np.ndarray:
     """(m,) bool: faces with ``⟨N_f, v⟩ > 0`` (front facing); the others, including edge-on faces, are back.
 
     For a perspective camera ``v`` is taken at the face's first vertex; the sign of ``⟨N_f, c − p⟩`` is the
@@ -107,15 +116,15 @@ def _radius_strength(mesh, geo, N, Vv, s, camera, idx=None):
 
 
 def contours(
-    mesh,
+    mesh: Mesh,
     *,
-    view=(0.0, 0.0, 1.0),
-    camera=None,
-    kind="smooth",
-    trim_inside=False,
-    strength="radius",
-    preset=None,
-):
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    kind: str = "smooth",
+    trim_inside: bool = False,
+    strength: str = "radius",
+    preset: str | None = None,
+) -> LineSet:
     """Contours of ``mesh`` seen from an orthographic direction or a perspective camera.
 
     Parameters
@@ -247,5 +256,5 @@ class Contours(_Entry):
         "preset": None,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return contours(mesh, **self.check_params(params))

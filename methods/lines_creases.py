@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from meshlines._validation import check_choice, check_in_range
@@ -15,7 +17,7 @@ _KINDS = ("all", "convex", "concave")
 _CHUNK = 1 << 18  # edges per chunk of the dihedral angles (bounded temporaries, the same numbers)
 
 
-def dihedral_angles(mesh):
+def dihedral_angles(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
     """Angle between the two face normals of every interior edge, and its convexity.
 
     Parameters
@@ -62,7 +64,7 @@ def dihedral_angles(mesh):
     return angle, convex
 
 
-def crease_lines(mesh, *, angle=30.0, kind="all"):
+def crease_lines(mesh: Mesh, *, angle: float = 30.0, kind: str = "all") -> LineSet:
     """Crease lines: the mesh edges whose dihedral angle exceeds ``angle`` degrees.
 
     Parameters
@@ -130,5 +132,5 @@ class CreaseLines(_Entry):
     parameters = {"angle": [20.0, 30.0, 45.0]}
     defaults = {"angle": 30.0, "kind": "all"}
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return crease_lines(mesh, **self.check_params(params))

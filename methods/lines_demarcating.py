@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -29,7 +29,7 @@ class DemarcatingFields(NamedTuple):
     curvature: np.ndarray
 
 
-def demarcating_fields(mesh):
+def demarcating_fields(mesh: Mesh) -> DemarcatingFields:
     """Per-vertex ``g_p``, ``C(g_p, g_p, g_p)`` and ``κ_n(g_p)`` from the curvature-derivative tensor.
 
     Parameters
@@ -68,7 +68,14 @@ def demarcating_fields(mesh):
     return DemarcatingFields(g, cmax, kn)
 
 
-def demarcating_curves(mesh, *, threshold=10.0, scale="bbox", angle_tol=45.0, boundary_rings=2):
+def demarcating_curves(
+    mesh: Mesh,
+    *,
+    threshold: float = 10.0,
+    scale: str | float = "bbox",
+    angle_tol: float = 45.0,
+    boundary_rings: int = 2,
+) -> LineSet:
     """Demarcating curves of ``mesh``: ``κ_n(g_p) = 0``, ``g_p`` the direction of largest curvature change.
 
     Parameters
@@ -170,5 +177,5 @@ class DemarcatingCurves(_Entry):
     parameters = {"threshold": [0.0, 10.0, 100.0]}
     defaults = {"threshold": 10.0, "scale": "bbox", "angle_tol": 45.0, "boundary_rings": 2}
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return demarcating_curves(mesh, **self.check_params(params))

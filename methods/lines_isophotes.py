@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import numbers
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -16,10 +17,13 @@ from meshlines.registry import Entry as _Entry
 from .lines_contours import _camera, _check_vec
 from .lines_presets import preset_params
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
 __all__ = ["isophotes", "isophote_levels", "isophote_label", "Isophotes"]
 
 
-def isophote_levels(levels=20):
+def isophote_levels(levels: int | ArrayLike = 20) -> np.ndarray:
     """The illumination levels ``c`` of :func:`isophotes`, sorted and unique.
 
     Parameters
@@ -56,7 +60,7 @@ def isophote_levels(levels=20):
     return np.unique(c) + 0.0  # + 0.0 turns −0.0 into 0.0
 
 
-def isophote_label(level):
+def isophote_label(level: float) -> str:
     """The line-type label of the isophote ``n·l = level``, e.g. ``'isophote[0.25]'``.
 
     Examples
@@ -84,7 +88,16 @@ def _illumination(mesh, light, view, camera):
     return np.einsum("ij,ij->i", N, D) * inv, None
 
 
-def isophotes(mesh, *, light=None, view=(0.0, 0.0, 1.0), camera=None, levels=4, cull_back=False, preset=None):
+def isophotes(
+    mesh: Mesh,
+    *,
+    light: ArrayLike | None = None,
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    levels: int | ArrayLike = 4,
+    cull_back: bool = False,
+    preset: str | None = None,
+) -> LineSet:
     """Isophotes of ``mesh``: the curves ``n·l = c`` for several illumination levels ``c`` (docs/feature-lines.md §4.9).
 
     Parameters
@@ -265,5 +278,5 @@ class Isophotes(_Entry):
         "preset": None,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return isophotes(mesh, **self.check_params(params))

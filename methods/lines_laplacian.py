@@ -3,6 +3,8 @@ Zhang et al. 2009/2011)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from meshlines._validation import check_in_range, check_int
@@ -11,6 +13,9 @@ from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
 
 from .lines_pel import illumination
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["laplacian_lines", "LaplacianLines"]
 
@@ -32,18 +37,18 @@ def _tau(mesh, threshold, scale, magnitude):
 
 
 def laplacian_lines(
-    mesh,
+    mesh: Mesh,
     *,
-    view=(0.0, 0.0, 1.0),
-    camera=None,
-    light=None,
-    clamp=False,
-    smoothing=3,
-    gradient="fit",
-    threshold=1.0,
-    scale="median",
-    boundary_rings=2,
-):
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    light: ArrayLike | None = None,
+    clamp: bool = False,
+    smoothing: int = 3,
+    gradient: str = "fit",
+    threshold: float = 1.0,
+    scale: str | float = "median",
+    boundary_rings: int = 2,
+) -> LineSet:
     """Laplacian lines of ``mesh``: ``Δf = 0`` where ``|∇f| > τ``, for the illumination ``f = n·l`` (§4.8).
 
     Parameters
@@ -188,5 +193,5 @@ class LaplacianLines(_Entry):
         "boundary_rings": 2,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return laplacian_lines(mesh, **self.check_params(params))

@@ -12,7 +12,7 @@ on first use, so a new light or camera costs a few sparse products and the zero-
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -22,6 +22,9 @@ from meshlines.diffgeo import DiffGeo, rotate_between
 from meshlines.lines import SCALES, LineSet, length_scale, near_boundary, zero_crossings
 from meshlines.mesh import Mesh
 from meshlines.registry import Entry as _Entry
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "illumination",
@@ -356,8 +359,15 @@ class Illumination(NamedTuple):
 
 
 def illumination(
-    mesh, *, view=(0.0, 0.0, 1.0), camera=None, light=None, clamp=False, smoothing=0, gradient="fit"
-):
+    mesh: Mesh,
+    *,
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    light: ArrayLike | None = None,
+    clamp: bool = False,
+    smoothing: int = 0,
+    gradient: str = "fit",
+) -> Illumination:
     """The Lambertian illumination ``f = n·l`` per vertex with its tangent gradient and Laplacian.
 
     Parameters
@@ -468,8 +478,15 @@ class PELFields(NamedTuple):
 
 
 def pel_fields(
-    mesh, *, view=(0.0, 0.0, 1.0), camera=None, light=None, clamp=False, smoothing=0, gradient="fit"
-):
+    mesh: Mesh,
+    *,
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    light: ArrayLike | None = None,
+    clamp: bool = False,
+    smoothing: int = 0,
+    gradient: str = "fit",
+) -> PELFields:
     """The per-vertex fields photic extremum lines are extracted from (docs/feature-lines.md §4.6, pipeline steps 1–4).
 
     Parameters
@@ -537,19 +554,19 @@ def _clip_strength(mesh, ls, tau):
 
 
 def photic_extremum_lines(
-    mesh,
+    mesh: Mesh,
     *,
-    view=(0.0, 0.0, 1.0),
-    camera=None,
-    light=None,
-    clamp=False,
-    smoothing=3,
-    gradient="fit",
-    threshold=0.5,
-    min_strength=0.0,
-    scale="max",
-    boundary_rings=2,
-):
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    light: ArrayLike | None = None,
+    clamp: bool = False,
+    smoothing: int = 3,
+    gradient: str = "fit",
+    threshold: float = 0.5,
+    min_strength: float = 0.0,
+    scale: str | float = "max",
+    boundary_rings: int = 2,
+) -> LineSet:
     """Photic extremum lines of ``mesh``: ``D_ŵ |∇f| = 0`` and ``D_ŵ D_ŵ |∇f| < 0`` for ``f = n·l`` (§4.6).
 
     Parameters
@@ -676,5 +693,5 @@ class PhoticExtremumLines(_Entry):
         "boundary_rings": 2,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return photic_extremum_lines(mesh, **self.check_params(params))

@@ -3,6 +3,8 @@ the cheap line kinds of rtsc 1.6 beyond the survey (``docs/feature-lines.md`` §
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from meshlines._validation import check_choice, check_in_range, check_int
@@ -13,6 +15,9 @@ from meshlines.registry import Entry as _Entry
 
 from .lines_contours import _camera, view_vectors
 from .lines_presets import preset_params
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["principal_highlights", "curvature_zero_lines", "PrincipalHighlights", "CurvatureZeroLines"]
 
@@ -27,18 +32,18 @@ def _faces_ok(mesh, rings):
 
 
 def principal_highlights(
-    mesh,
+    mesh: Mesh,
     *,
-    view=(0.0, 0.0, 1.0),
-    camera=None,
-    threshold=0.005,
-    scale="feature_size",
-    kind="both",
-    max_angle=45.0,
-    cull_backfaces=True,
-    boundary_rings=2,
-    preset=None,
-):
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    threshold: float = 0.005,
+    scale: str | float = "feature_size",
+    kind: str = "both",
+    max_angle: float | None = 45.0,
+    cull_backfaces: bool = True,
+    boundary_rings: int = 2,
+    preset: str | None = None,
+) -> LineSet:
     """Principal highlights of ``mesh`` for one view: where the view vector is orthogonal to ``e1``
     (docs/feature-lines.md §4.9).
 
@@ -167,8 +172,14 @@ def principal_highlights(
 
 
 def curvature_zero_lines(
-    mesh, *, kind="both", min_strength=0.0, scale="feature_size", boundary_rings=2, preset=None
-):
+    mesh: Mesh,
+    *,
+    kind: str = "both",
+    min_strength: float = 0.0,
+    scale: str | float = "feature_size",
+    boundary_rings: int = 2,
+    preset: str | None = None,
+) -> LineSet:
     """The zero sets of the Gaussian curvature ``K = κ1 κ2`` (parabolic lines) and of the mean curvature ``H``.
 
     Parameters
@@ -268,7 +279,7 @@ class PrincipalHighlights(_Entry):
         "preset": None,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return principal_highlights(mesh, **self.check_params(params))
 
 
@@ -287,5 +298,5 @@ class CurvatureZeroLines(_Entry):
         "preset": None,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return curvature_zero_lines(mesh, **self.check_params(params))

@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -45,7 +45,7 @@ class RidgeFields(NamedTuple):
     anisotropy: np.ndarray
 
 
-def ridge_fields(mesh, *, derivative="tensor"):
+def ridge_fields(mesh: Mesh, *, derivative: str = "tensor") -> RidgeFields:
     """The per-vertex fields ridges and valleys are extracted from.
 
     Parameters
@@ -107,18 +107,18 @@ def ridge_fields(mesh, *, derivative="tensor"):
 
 
 def ridges_valleys(
-    mesh,
+    mesh: Mesh,
     *,
-    threshold=1.0,
-    kind="both",
-    derivative="tensor",
-    umbilic=0.05,
-    max_angle=45.0,
-    boundary_rings=2,
-    min_strength=0.0,
-    scale="feature_size",
-    preset=None,
-):
+    threshold: float = 1.0,
+    kind: str = "both",
+    derivative: str = "tensor",
+    umbilic: float = 0.05,
+    max_angle: float | None = 45.0,
+    boundary_rings: int = 2,
+    min_strength: float = 0.0,
+    scale: str | float = "feature_size",
+    preset: str | None = None,
+) -> LineSet:
     """Ridges and valleys of ``mesh``: ``D_{k1} κ1 = 0`` with the extremum and sign conditions (docs/feature-lines.md
     §4.3).
 
@@ -299,5 +299,5 @@ class RidgesValleys(_Entry):
         "preset": None,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return ridges_valleys(mesh, **self.check_params(params))

@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -15,6 +15,9 @@ from meshlines.registry import Entry as _Entry
 
 from .lines_contours import _camera
 from .lines_presets import preset_params
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "suggestive_fields",
@@ -55,7 +58,9 @@ def _view_dots(geo, mesh, v, c):
     return dots[0], dots[1], dots[2]
 
 
-def suggestive_fields(mesh, *, view=(0.0, 0.0, 1.0), camera=None):
+def suggestive_fields(
+    mesh: Mesh, *, view: ArrayLike = (0.0, 0.0, 1.0), camera: ArrayLike | None = None
+) -> SuggestiveFields:
     """Radial curvature and its radial derivative for one view, per vertex (docs/feature-lines.md §4.4).
 
     Parameters
@@ -215,18 +220,18 @@ def _gated_radial_zeros(mesh, sign, *, label, method, view, camera, preset, **kw
 
 
 def suggestive_contours(
-    mesh,
+    mesh: Mesh,
     *,
-    view=(0.0, 0.0, 1.0),
-    camera=None,
-    threshold=0.01,
-    fade=0.03,
-    scale="feature_size",
-    min_angle=0.0,
-    boundary_rings=2,
-    interpolation="linear",
-    preset=None,
-):
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    threshold: float = 0.01,
+    fade: float = 0.03,
+    scale: str | float = "feature_size",
+    min_angle: float = 0.0,
+    boundary_rings: int = 2,
+    interpolation: str = "linear",
+    preset: str | None = None,
+) -> LineSet:
     """Suggestive contours of ``mesh`` for one view: ``κ_r = 0`` with ``D_ŵ κ_r > 0`` (docs/feature-lines.md §4.4).
 
     Parameters
@@ -328,18 +333,18 @@ def suggestive_contours(
 
 
 def suggestive_highlights(
-    mesh,
+    mesh: Mesh,
     *,
-    view=(0.0, 0.0, 1.0),
-    camera=None,
-    threshold=0.02,
-    fade=0.03,
-    scale="feature_size",
-    min_angle=0.0,
-    boundary_rings=2,
-    interpolation="linear",
-    preset=None,
-):
+    view: ArrayLike = (0.0, 0.0, 1.0),
+    camera: ArrayLike | None = None,
+    threshold: float = 0.02,
+    fade: float = 0.03,
+    scale: str | float = "feature_size",
+    min_angle: float = 0.0,
+    boundary_rings: int = 2,
+    interpolation: str = "linear",
+    preset: str | None = None,
+) -> LineSet:
     """Suggestive highlights of ``mesh`` for one view: ``κ_r = 0`` with ``D_ŵ κ_r < 0`` (docs/feature-lines.md §4.9).
 
     Parameters
@@ -435,7 +440,7 @@ class SuggestiveContours(_Entry):
         "preset": None,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return suggestive_contours(mesh, **self.check_params(params))
 
 
@@ -458,5 +463,5 @@ class SuggestiveHighlights(_Entry):
         "preset": None,
     }
 
-    def run(self, mesh, **params):
+    def run(self, mesh: Mesh, **params: Any) -> LineSet:  # type: ignore[override]  # no curve: a line method
         return suggestive_highlights(mesh, **self.check_params(params))
