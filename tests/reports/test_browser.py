@@ -56,7 +56,16 @@ def _run(browser, profile, *args):
         "--virtual-time-budget=10000",
         *args,
     ]
-    proc = subprocess.run(cmd, capture_output=True, timeout=120, check=False)
+    # headless Chromium now and then hangs on start-up (the screenshot takes about 15 s; one fresh-clone CI
+    # run hung past 120 s): a hung browser is killed and started once more with a new profile
+    for attempt in range(2):
+        try:
+            proc = subprocess.run(cmd, capture_output=True, timeout=180, check=False)
+            break
+        except subprocess.TimeoutExpired:
+            if attempt:
+                raise
+            cmd = [a if not a.startswith("--user-data-dir=") else f"{a}-retry" for a in cmd]
     assert proc.returncode == 0, proc.stderr.decode(errors="replace")[-2000:]
     return proc
 
