@@ -90,6 +90,20 @@ _FORMAT = "meshlines.lineset/1"
 _JSON_CHUNK = 65536  # segments per chunk of the streamed JSON writer (LineSet.to_json with a path)
 
 
+def _dense_row_ranks(R):
+    """Dense ranks of the rows of ``R`` (n ≥ 1, c) in lexicographic order, as ``np.unique(R, axis=0,
+    return_inverse=True)`` would give them, by one lexsort (unique over rows sorts them as records, several
+    times slower on large sets)."""
+    order = np.lexsort(R.T[::-1])
+    S = R[order]
+    new = np.empty(len(S), dtype=bool)
+    new[0] = True
+    np.any(S[1:] != S[:-1], axis=1, out=new[1:])
+    rank = np.empty(len(S), dtype=np.int64)
+    rank[order] = np.cumsum(new) - 1
+    return rank
+
+
 class LineSetError(ValueError):
     """A line set that is malformed or does not belong to the given mesh."""
 
@@ -702,17 +716,7 @@ class LineSet:
         rows[..., 3] = np.where(inner, self.bary[..., 0], 0.0)
         rows[..., 4] = np.where(inner, self.bary[..., 1], 0.0)
         rows[..., 5] = self.types[:, None]
-        # dense ranks of the rows in lexicographic order, as np.unique(axis=0) would give them, by one lexsort
-        # (unique over rows sorts them as records, several times slower on large sets)
-        R = rows.reshape(-1, 6)
-        order = np.lexsort(R.T[::-1])
-        S = R[order]
-        new = np.empty(len(S), dtype=bool)
-        new[0] = True
-        np.any(S[1:] != S[:-1], axis=1, out=new[1:])
-        inv = np.empty(len(S), dtype=np.int64)
-        inv[order] = np.cumsum(new) - 1
-        return inv.reshape(k, 2)
+        return _dense_row_ranks(rows.reshape(-1, 6)).reshape(k, 2)
 
     def _node_keys_compiled(self, K, nt):
         """:meth:`node_keys` from one integer code per vertex or edge end point (compiled), ranked by one
@@ -733,14 +737,7 @@ class LineSet:
             [self.faces[s_idx], self.bary[s_idx, e_idx, 0], self.bary[s_idx, e_idx, 1], self.types[s_idx]],
             axis=1,
         ).astype(np.float64)
-        order = np.lexsort(R.T[::-1])
-        S = R[order]
-        new = np.empty(len(S), dtype=bool)
-        new[0] = True
-        np.any(S[1:] != S[:-1], axis=1, out=new[1:])
-        rank = np.empty(len(S), dtype=np.int64)
-        rank[order] = np.cumsum(new) - 1
-        out[inner] = u.size + rank
+        out[inner] = u.size + _dense_row_ranks(R)
         return out.reshape(k, 2)
 
     def _chain(self):

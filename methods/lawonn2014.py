@@ -1273,7 +1273,6 @@ class _Run:
         after = self._range_abs(ia, ia + len(new) + 1)
         if self.accept(before, after):
             self.stats["moves"] += len(new)
-            self._last_run_len = len(new)
             return True
         self.pts = pts
         return False
