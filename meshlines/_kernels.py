@@ -7,9 +7,11 @@ the same numbers (bit for bit on the development machine; ``tests/lines/test_dif
 
 * inner products of 3-vectors are summed as numpy's ``einsum`` does, ``(p0 + p2) + p1`` (:func:`_dot3`),
   reductions ``.sum(axis=1)`` and norms as ``(p0 + p1) + p2``;
-* per-vertex sums are accumulated per face corner ``k`` in face order, as ``np.bincount(F[:, k], ...)``
-  does (in (n, 3, d) accumulators, the three corner sums of a vertex side by side), and the three corner
-  sums are added in the order ``k = 0, 1, 2`` (:func:`_sum_corners`);
+* per-vertex sums are accumulated face by face, the corners of a face in the order ``k = 0, 1, 2`` (corner
+  ``3 f + k``), as ``np.bincount(F.ravel(), weights=X.ravel())`` does for per-corner values ``X`` (m, 3):
+  one scatter-add per corner straight into the (n, d) result;
+* cotangents are ``(u·w) / (2 A_f)`` of the two edge vectors at the corner (no trigonometric call), and a
+  face is obtuse where one of its corner dot products is negative;
 * no ``fastmath``: no reassociation and no fused multiply-adds.
 
 The exception is :func:`demarcating_direction`, which solves its cubics in closed form where the reference
@@ -142,19 +144,6 @@ def _dot3(a0, a1, a2, b0, b1, b2):
 
 
 @njit(**_JIT)
-def _sum_corners(acc):
-    """``(acc[:, 0] + acc[:, 1]) + acc[:, 2]`` for per-corner accumulators ``acc`` (n, 3, d).
-
-    The three corner sums of a vertex are kept next to each other (``acc[i, k]``), so that a face touches one
-    small block of memory per vertex."""
-    out = np.empty((acc.shape[0], acc.shape[2]))
-    for i in range(acc.shape[0]):
-        for j in range(acc.shape[2]):
-            out[i, j] = (acc[i, 0, j] + acc[i, 1, j]) + acc[i, 2, j]
-    return out
-
-
-@njit(**_JIT)
 def _normalize_rows(X):
     for i in range(X.shape[0]):
         nrm = math.sqrt(X[i, 0] * X[i, 0] + X[i, 1] * X[i, 1] + X[i, 2] * X[i, 2])
@@ -169,28 +158,54 @@ def _normalize_rows(X):
 
 
 @njit(**_JIT)
+def _edges(V, F, f):
+    """The edge vectors ``e_k = p_{k+2} − p_{k+1}`` of face ``f`` (opposite corner ``k``), as tuples."""
+    i0, i1, i2 = F[f, 0], F[f, 1], F[f, 2]
+    e0 = (V[i2, 0] - V[i1, 0], V[i2, 1] - V[i1, 1], V[i2, 2] - V[i1, 2])
+    e1 = (V[i0, 0] - V[i2, 0], V[i0, 1] - V[i2, 1], V[i0, 2] - V[i2, 2])
+    e2 = (V[i1, 0] - V[i0, 0], V[i1, 1] - V[i0, 1], V[i1, 2] - V[i0, 2])
+    return e0, e1, e2
+
+
+@njit(**_JIT)
+def _sq(e):
+    return _dot3(e[0], e[1], e[2], e[0], e[1], e[2])
+
+
+@njit(**_JIT)
+def _add3(out, i, x, y, z):
+    out[i, 0] += x
+    out[i, 1] += y
+    out[i, 2] += z
+
+
+@njit(**_JIT)
 def vertex_normals(V, F, Nf, area, n, area_weights):
     """Unit vertex normals from the face area vectors ``Nf · 2A``, weighted by ``1/(|e1|² |e2|²)`` per corner
-    (Max 1999) or, with ``area_weights``, not at all (area weighting); zero rows where the sum vanishes."""
-    acc = np.zeros((n, 3, 3))
+    (Max 1999; the two edges at the corner, ``|p_{k+1} − p_k|² |p_{k+2} − p_k|²``) or, with ``area_weights``,
+    not at all (area weighting); zero rows where the sum vanishes."""
+    N = np.zeros((n, 3))
     for f in range(F.shape[0]):
         a2 = 2.0 * area[f]
         cx, cy, cz = Nf[f, 0] * a2, Nf[f, 1] * a2, Nf[f, 2] * a2
-        for k in range(3):
-            i = F[f, k]
-            if area_weights:
-                wx, wy, wz = cx, cy, cz
-            else:
-                j, l = F[f, (k + 1) % 3], F[f, (k + 2) % 3]
-                px, py, pz = V[j, 0] - V[i, 0], V[j, 1] - V[i, 1], V[j, 2] - V[i, 2]
-                qx, qy, qz = V[l, 0] - V[i, 0], V[l, 1] - V[i, 1], V[l, 2] - V[i, 2]
-                den = _dot3(px, py, pz, px, py, pz) * _dot3(qx, qy, qz, qx, qy, qz)
-                w = 1.0 / den if den > _EPS else 0.0
-                wx, wy, wz = cx * w, cy * w, cz * w
-            acc[i, k, 0] += wx
-            acc[i, k, 1] += wy
-            acc[i, k, 2] += wz
-    N = _sum_corners(acc)
+        i0, i1, i2 = F[f, 0], F[f, 1], F[f, 2]
+        if area_weights:
+            _add3(N, i0, cx, cy, cz)
+            _add3(N, i1, cx, cy, cz)
+            _add3(N, i2, cx, cy, cz)
+            continue
+        e0, e1, e2 = _edges(V, F, f)
+        l0, l1, l2 = _sq(e0), _sq(e1), _sq(e2)
+        # corner k: |p_{k+1} − p_k|² |p_{k+2} − p_k|² = |e_{k+2}|² |e_{k+1}|²
+        den = l2 * l1
+        w = 1.0 / den if den > _EPS else 0.0
+        _add3(N, i0, cx * w, cy * w, cz * w)
+        den = l0 * l2
+        w = 1.0 / den if den > _EPS else 0.0
+        _add3(N, i1, cx * w, cy * w, cz * w)
+        den = l1 * l0
+        w = 1.0 / den if den > _EPS else 0.0
+        _add3(N, i2, cx * w, cy * w, cz * w)
     _normalize_rows(N)
     return N
 
@@ -245,39 +260,40 @@ def corner_angles(V, F):
 
 
 @njit(**_JIT)
-def voronoi_areas(V, F, ang, area, n):
+def voronoi_areas(V, F, area, n):
     """Mixed Voronoi corner areas (m, 3), vertex areas (n,) and corner weights (m, 3) (Meyer et al.).
 
-    ``ang``: the (m, 3) corner angles, or an empty (0, 3) array to compute them here, face by face
-    (:func:`_corner_angle`, the same numbers as ``Mesh.corner_angles``) without an (m, 3) array."""
+    A face is obtuse at corner ``k`` where ``u·w < 0`` for the edge vectors ``u = p_{k+1} − p_k``, ``w = p_{k+2}
+    − p_k``; the cotangents of the other case are ``(u·w) / (2 A_f)`` (zero where that is not finite)."""
     m = F.shape[0]
     CA = np.empty((m, 3))
-    acc = np.zeros((n, 3, 1))
-    half_pi = np.pi / 2
-    l2 = np.empty(3)
-    cot = np.empty(3)
-    a3 = np.empty(3)
-    inline = ang.shape[0] == 0
+    A = np.zeros(n)
     for f in range(m):
-        for k in range(3):
-            a3[k] = _corner_angle(V, F, f, k) if inline else ang[f, k]
-        obtuse = a3[0] > half_pi or a3[1] > half_pi or a3[2] > half_pi
-        if obtuse:
-            for k in range(3):
-                CA[f, k] = area[f] / 2 if a3[k] > half_pi else area[f] / 4
+        e0, e1, e2 = _edges(V, F, f)
+        # u·w at corner k, u = e_{k+2}, w = −e_{k+1}
+        d0 = -_dot3(e1[0], e1[1], e1[2], e2[0], e2[1], e2[2])
+        d1 = -_dot3(e2[0], e2[1], e2[2], e0[0], e0[1], e0[2])
+        d2 = -_dot3(e0[0], e0[1], e0[2], e1[0], e1[1], e1[2])
+        af = area[f]
+        if d0 < 0 or d1 < 0 or d2 < 0:
+            c0 = af / 2 if d0 < 0 else af / 4
+            c1 = af / 2 if d1 < 0 else af / 4
+            c2 = af / 2 if d2 < 0 else af / 4
         else:
-            for k in range(3):
-                a, b = F[f, (k + 1) % 3], F[f, (k + 2) % 3]
-                dx, dy, dz = V[b, 0] - V[a, 0], V[b, 1] - V[a, 1], V[b, 2] - V[a, 2]
-                l2[k] = _dot3(dx, dy, dz, dx, dy, dz)
-                c = math.cos(a3[k]) / math.sin(a3[k])
-                cot[k] = c if math.isfinite(c) else 0.0
-            for k in range(3):
-                j, i = (k + 1) % 3, (k + 2) % 3
-                CA[f, k] = (l2[j] * cot[j] + l2[i] * cot[i]) / 8.0
-        for k in range(3):
-            acc[F[f, k], k, 0] += CA[f, k]
-    A = _sum_corners(acc)[:, 0].copy()
+            l0, l1, l2 = _sq(e0), _sq(e1), _sq(e2)
+            twoA = 2.0 * af
+            t0, t1, t2 = d0 / twoA, d1 / twoA, d2 / twoA
+            t0 = t0 if math.isfinite(t0) else 0.0
+            t1 = t1 if math.isfinite(t1) else 0.0
+            t2 = t2 if math.isfinite(t2) else 0.0
+            # corner k: (|e_j|² cot_j + |e_i|² cot_i) / 8, j = k + 1, i = k + 2
+            c0 = (l1 * t1 + l2 * t2) / 8.0
+            c1 = (l2 * t2 + l0 * t0) / 8.0
+            c2 = (l0 * t0 + l1 * t1) / 8.0
+        CA[f, 0], CA[f, 1], CA[f, 2] = c0, c1, c2
+        A[F[f, 0]] += c0
+        A[F[f, 1]] += c1
+        A[F[f, 2]] += c2
     W = np.empty((m, 3))
     for f in range(m):
         for k in range(3):
@@ -331,7 +347,7 @@ def _rotated_u(N, U, Nf, i, f, t, b):
 def curvature_tensor(V, F, Nf, N, U, W, n):
     """Per-vertex ``II = (A, B, C)`` in the vertex frames (Rusinkiewicz 2004): ``U`` the frames' first axes,
     ``W`` the (m, 3) corner weights."""
-    acc = np.zeros((n, 3, 3))
+    out = np.zeros((n, 3))
     for f in range(F.shape[0]):
         t, b, x, y = _face_frame(V, F, Nf, f)
         sxx = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
@@ -359,10 +375,10 @@ def curvature_tensor(V, F, Nf, N, U, W, n):
             a1, b1 = _rotated_u(N, U, Nf, i, f, t, b)
             a2, b2 = -b1, a1
             w = W[f, k]
-            acc[i, k, 0] += w * (e * a1 * a1 + 2 * ff * a1 * b1 + g * b1 * b1)
-            acc[i, k, 1] += w * (e * a1 * a2 + ff * (a1 * b2 + a2 * b1) + g * b1 * b2)
-            acc[i, k, 2] += w * (e * a2 * a2 + 2 * ff * a2 * b2 + g * b2 * b2)
-    return _sum_corners(acc)
+            out[i, 0] += w * (e * a1 * a1 + 2 * ff * a1 * b1 + g * b1 * b1)
+            out[i, 1] += w * (e * a1 * a2 + ff * (a1 * b2 + a2 * b1) + g * b1 * b2)
+            out[i, 2] += w * (e * a2 * a2 + 2 * ff * a2 * b2 + g * b2 * b2)
+    return out
 
 
 @njit(**_JIT)
@@ -395,10 +411,11 @@ def principal_frame(II, U, W, N):
 def corrected_normals(V, F, Nf, ang, N1, U1, V1, II1):
     """One second-order correction of the normals ``N1`` (frames ``U1, V1``, tensor ``II1``), see
     :class:`meshlines.diffgeo.DiffGeo`; keeps ``N1`` where the correction is undefined. ``ang``: the corner
-    angles (the weights), or an empty (0, 3) array to compute them here (as :func:`voronoi_areas`)."""
+    angles (the weights), or an empty (0, 3) array to compute them here, face by face (:func:`_corner_angle`,
+    the same numbers as ``Mesh.corner_angles``) without an (m, 3) array."""
     n = N1.shape[0]
     inline = ang.shape[0] == 0
-    acc = np.zeros((n, 3, 3))
+    out = np.zeros((n, 3))
     for f in range(F.shape[0]):
         for k in range(3):
             i = F[f, k]
@@ -427,10 +444,9 @@ def corrected_normals(V, F, Nf, ang, N1, U1, V1, II1):
             nrm = math.sqrt(ex * ex + ey * ey + ez * ez)
             if nrm > _EPS:
                 s = _corner_angle(V, F, f, k) if inline else ang[f, k]
-                acc[i, k, 0] += ex / nrm * s
-                acc[i, k, 1] += ey / nrm * s
-                acc[i, k, 2] += ez / nrm * s
-    out = _sum_corners(acc)
+                out[i, 0] += ex / nrm * s
+                out[i, 1] += ey / nrm * s
+                out[i, 2] += ez / nrm * s
     _normalize_rows(out)
     for i in range(n):
         x, y, z = out[i, 0], out[i, 1], out[i, 2]
@@ -453,7 +469,7 @@ def _trilinear(a, b, c, d, u0, u1, v0, v1, w0, w1):
 @njit(**_JIT)
 def derivative_tensor(V, F, Nf, N, U, II, W, n):
     """Per-vertex ``C = (a, b, c, d)`` in the vertex frames (Rusinkiewicz 2004), from ``II`` (n, 3)."""
-    acc = np.zeros((n, 3, 4))
+    out = np.zeros((n, 4))
     al = np.empty(3)
     be = np.empty(3)
     ef = np.empty(3)
@@ -497,11 +513,11 @@ def derivative_tensor(V, F, Nf, N, U, II, W, n):
             u0, u1 = al[k], be[k]
             w0, w1 = -be[k], al[k]
             w = W[f, k]
-            acc[i, k, 0] += w * _trilinear(ca, cb, cc, cd, u0, u1, u0, u1, u0, u1)
-            acc[i, k, 1] += w * _trilinear(ca, cb, cc, cd, u0, u1, u0, u1, w0, w1)
-            acc[i, k, 2] += w * _trilinear(ca, cb, cc, cd, u0, u1, w0, w1, w0, w1)
-            acc[i, k, 3] += w * _trilinear(ca, cb, cc, cd, w0, w1, w0, w1, w0, w1)
-    return _sum_corners(acc)
+            out[i, 0] += w * _trilinear(ca, cb, cc, cd, u0, u1, u0, u1, u0, u1)
+            out[i, 1] += w * _trilinear(ca, cb, cc, cd, u0, u1, u0, u1, w0, w1)
+            out[i, 2] += w * _trilinear(ca, cb, cc, cd, u0, u1, w0, w1, w0, w1)
+            out[i, 3] += w * _trilinear(ca, cb, cc, cd, w0, w1, w0, w1, w0, w1)
+    return out
 
 
 @njit(**_JIT)

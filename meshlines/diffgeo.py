@@ -361,8 +361,9 @@ def _arg(a):
 
 
 def _angles_arg(mesh):
-    """The mesh's corner angles if it keeps them, else an empty (0, 3) array: the compiled areas and normal
-    correction then compute each face's angles themselves (the same numbers, no (m, 3) array)."""
+    """The mesh's corner angles if it keeps them, else an empty (0, 3) array: the compiled normal correction
+    (their only reader in the kernel) then computes each face's angles itself (the same numbers, no (m, 3)
+    array)."""
     ca = mesh.__dict__.get("corner_angles")
     return _arg(ca if ca is not None else np.empty((0, 3)))
 
@@ -499,35 +500,31 @@ class DiffGeo:
         V, F = m.V, m.F
         n = m.n_vertices
         cross = m.face_normals * (2.0 * m.face_areas)[:, None]  # unnormalised area vector
-        N = np.zeros((n, 3))
+        w = np.empty((m.n_faces, 3, 3))  # per corner
         for k in range(3):
             if self.normal_weights == "area":
-                w = cross
+                w[:, k] = cross
             else:  # Max 1999: cross(e1, e2) / (|e1|^2 |e2|^2) at the corner
                 p = V[F[:, k]]
                 l1 = _dot(V[F[:, (k + 1) % 3]] - p, V[F[:, (k + 1) % 3]] - p)
                 l2 = _dot(V[F[:, (k + 2) % 3]] - p, V[F[:, (k + 2) % 3]] - p)
                 den = l1 * l2
-                w = cross * np.divide(1.0, den, out=np.zeros_like(den), where=den > _EPS)[:, None]
-            for j in range(3):
-                N[:, j] += np.bincount(F[:, k], weights=w[:, j], minlength=n)
-        return _ro(_normalize(N))
+                w[:, k] = cross * np.divide(1.0, den, out=np.zeros_like(den), where=den > _EPS)[:, None]
+        return _ro(_normalize(_scatter_corners(F, w, n)))
 
     def _corrected_normals_compiled(self):
         """:func:`_corrected_normals` of the Max-weighted normals, by the compiled kernels."""
         K = _compiled()
         m = self.mesh
         V, F, Nf, n = _arg(m.V), _arg(m.F), _arg(m.face_normals), m.n_vertices
-        # the corner angles once, for the areas and the correction, not kept on the mesh unless it has them
-        ca = m.__dict__.get("corner_angles")
-        ang = _arg(ca if ca is not None else K.corner_angles(V, F))
         W = m._cache.get("diffgeo.corner_weights")
         if W is None:
-            W = self._voronoi_compiled(ang)[2]
+            W = self._voronoi_compiled()[2]
         N1 = _arg(K.vertex_normals(V, F, Nf, _arg(m.face_areas), n, False))
         u1, v1 = (_arg(a) for a in K.tangent_frames(N1))
         II1 = _arg(K.curvature_tensor(V, F, Nf, N1, u1, _arg(W), n))
-        return K.corrected_normals(V, F, Nf, ang, N1, u1, v1, II1)
+        # the corner angles (the weights of the correction) from the mesh if it keeps them, else face by face
+        return K.corrected_normals(V, F, Nf, _angles_arg(m), N1, u1, v1, II1)
 
     @cached_property
     def frames(self) -> tuple[np.ndarray, np.ndarray]:
@@ -546,14 +543,12 @@ class DiffGeo:
         v = np.cross(N, u)
         return _ro(u), _ro(v)
 
-    def _voronoi_compiled(self, ang=None):
+    def _voronoi_compiled(self):
         """Corner areas, vertex areas and corner weights by the compiled kernel; the vertex areas and corner
         weights are cached on the mesh, the corner areas only when :attr:`corner_areas` is asked for (the
-        curvature needs the weights alone: 24 bytes a face less). ``ang``: the corner angles, if at hand."""
+        curvature needs the weights alone: 24 bytes a face less)."""
         m = self.mesh
-        if ang is None:
-            ang = _angles_arg(m)
-        CA, A, W = _compiled().voronoi_areas(_arg(m.V), _arg(m.F), ang, _arg(m.face_areas), m.n_vertices)
+        CA, A, W = _compiled().voronoi_areas(_arg(m.V), _arg(m.F), _arg(m.face_areas), m.n_vertices)
         cache = m._cache
         cache.setdefault("diffgeo.vertex_areas", _ro(A))
         cache.setdefault("diffgeo.corner_weights", _ro(W))
@@ -561,30 +556,31 @@ class DiffGeo:
 
     @_mesh_cached
     def corner_areas(self) -> np.ndarray:
-        """(m, 3) mixed Voronoi area of each face at each corner (Meyer et al., docs/feature-lines.md §3.1)."""
+        """(m, 3) mixed Voronoi area of each face at each corner (Meyer et al., docs/feature-lines.md §3.1).
+
+        A face is obtuse at corner ``k`` where ``u·w < 0`` for its edge vectors there (``u = p_{k+1} − p_k``,
+        ``w = p_{k+2} − p_k``): that corner gets half the face area and the others a quarter. Otherwise corner
+        ``k`` gets ``(|e_j|² cot γ_j + |e_i|² cot γ_i) / 8`` over the two other corners, with the cotangents
+        ``(u·w) / (2 A_f)`` (zero where not finite).
+        """
         if self._kernels:
             return self._voronoi_compiled()[0]
         m = self.mesh
         V, F = m.V, m.F
-        ang = m.corner_angles
         area = m.face_areas
-        # squared length of the edge opposite corner k
-        l2 = np.stack(
-            [
-                _dot(V[F[:, (k + 2) % 3]] - V[F[:, (k + 1) % 3]], V[F[:, (k + 2) % 3]] - V[F[:, (k + 1) % 3]])
-                for k in range(3)
-            ],
-            axis=1,
-        )
+        e = np.stack([V[F[:, (k + 2) % 3]] - V[F[:, (k + 1) % 3]] for k in range(3)], axis=1)  # opposite k
+        l2 = _dot(e, e)  # (m, 3) squared length of the edge opposite corner k
+        # u·w of the edge vectors at corner k, u = p_{k+1} − p_k = e_{k+2}, w = p_{k+2} − p_k = −e_{k+1}
+        uw = -_dot(e[:, [1, 2, 0]], e[:, [2, 0, 1]])
         with np.errstate(divide="ignore", invalid="ignore"):
-            cot = np.cos(ang) / np.sin(ang)
+            cot = uw / (2.0 * area)[:, None]  # cos/sin = (u·w) / |u × w|
         cot = np.where(np.isfinite(cot), cot, 0.0)
-        vor = np.empty_like(ang)
+        vor = np.empty_like(l2)
         for k in range(3):
             j, i = (k + 1) % 3, (k + 2) % 3
             # corner k: the edge k-i is opposite corner j, the edge k-j opposite corner i
             vor[:, k] = (l2[:, j] * cot[:, j] + l2[:, i] * cot[:, i]) / 8.0
-        obtuse = ang > np.pi / 2
+        obtuse = uw < 0
         # cast: .any(axis=1) of a 2-D array is an array (numpy's stubs also allow a scalar)
         any_obtuse = cast(np.ndarray, obtuse.any(axis=1))
         out = np.where(any_obtuse[:, None], np.where(obtuse, area[:, None] / 2, area[:, None] / 4), vor)
@@ -596,10 +592,7 @@ class DiffGeo:
         if self._kernels:
             return self._voronoi_compiled()[1]
         F = self.mesh.F
-        A = np.zeros(self.mesh.n_vertices)
-        for k in range(3):
-            A += np.bincount(F[:, k], weights=self.corner_areas[:, k], minlength=A.size)
-        return _ro(A)
+        return _ro(np.bincount(F.ravel(), weights=self.corner_areas.ravel(), minlength=self.mesh.n_vertices))
 
     @_mesh_cached
     def corner_weights(self) -> np.ndarray:
@@ -761,12 +754,10 @@ class DiffGeo:
         Nf = m.face_normals
         Nv = self.normals
         w = self.corner_weights
-        out = np.zeros((m.n_vertices, 3))
+        R = np.empty((m.n_faces, 3, 3))
         for k in range(3):
-            R = rotate_between(X, Nf, Nv[F[:, k]]) * w[:, k : k + 1]
-            for j in range(3):
-                out[:, j] += np.bincount(F[:, k], weights=R[:, j], minlength=m.n_vertices)
-        return out
+            R[:, k] = rotate_between(X, Nf, Nv[F[:, k]]) * w[:, k : k + 1]
+        return _scatter_corners(F, R, m.n_vertices)
 
     def vertex_average(self, face_values: ArrayLike) -> np.ndarray:
         """Voronoi-weighted average ``x_i = Σ_{f∋i} ω_{f,i} x_f`` of per-face (m,) or per-corner (m, 3) data.
@@ -782,10 +773,7 @@ class DiffGeo:
         x = np.asarray(face_values, dtype=np.float64)
         if x.shape == (m.n_faces,):  # as _accumulate of the value repeated at the three corners
             F, w = m.F, self.corner_weights
-            out = np.zeros(m.n_vertices)
-            for k in range(3):
-                out += np.bincount(F[:, k], weights=w[:, k] * x, minlength=m.n_vertices)
-            return out
+            return np.bincount(F.ravel(), weights=(w * x[:, None]).ravel(), minlength=m.n_vertices)
         if x.shape != (m.n_faces, 3):
             raise ValueError(f"face_values: expected shape ({m.n_faces},) or ({m.n_faces}, 3), got {x.shape}")
         return self._accumulate(x[:, :, None])[:, 0]
@@ -847,17 +835,11 @@ class DiffGeo:
         return U, W
 
     def _accumulate(self, per_corner):
-        """Sum ``ω_{f,i} * per_corner[f, k, ...]`` into the vertices (bincount per component)."""
+        """Sum ``ω_{f,i} * per_corner[f, k, ...]`` into the vertices (:func:`_scatter_corners`)."""
         m = self.mesh
-        F = m.F
-        w = self.corner_weights
         shape = per_corner.shape[2:]
-        flat = per_corner.reshape(m.n_faces, 3, -1)
-        out = np.zeros((m.n_vertices, flat.shape[2]))
-        for k in range(3):
-            for j in range(flat.shape[2]):
-                out[:, j] += np.bincount(F[:, k], weights=w[:, k] * flat[:, k, j], minlength=m.n_vertices)
-        return out.reshape((m.n_vertices,) + shape)
+        flat = per_corner.reshape(m.n_faces, 3, -1) * self.corner_weights[:, :, None]
+        return _scatter_corners(m.F, flat, m.n_vertices).reshape((m.n_vertices,) + shape)
 
     # ----------------------------------------------------------------------------------------------------
     # curvature (Rusinkiewicz 2004)
@@ -1129,7 +1111,7 @@ def _corrected_normals(first):
     u, v = first.frames
     Nf = m.face_normals
     ang = m.corner_angles
-    acc = np.zeros((m.n_vertices, 3))
+    est = np.empty((m.n_faces, 3, 3))  # per corner
     for k in range(3):
         i = F[:, k]
         xj = V[F[:, (k + 1) % 3]] - V[i]
@@ -1143,10 +1125,8 @@ def _corrected_normals(first):
         sdet = np.where(ok, det, 1.0)
         gx = np.where(ok, (r1 * b2 - r2 * b1) / sdet, 0.0)
         gy = np.where(ok, (a1 * r2 - a2 * r1) / sdet, 0.0)
-        est = _normalize(Nf + gx[:, None] * u[i] + gy[:, None] * v[i]) * ang[:, k : k + 1]
-        for j in range(3):
-            acc[:, j] += np.bincount(i, weights=est[:, j], minlength=m.n_vertices)
-    out = _normalize(acc)
+        est[:, k] = _normalize(Nf + gx[:, None] * u[i] + gy[:, None] * v[i]) * ang[:, k : k + 1]
+    out = _normalize(_scatter_corners(F, est, m.n_vertices))
     # keep the first-pass normal where the correction is undefined (isolated or degenerate neighbourhoods)
     bad = ~np.isfinite(out).all(axis=1) | (np.linalg.norm(out, axis=1) < 0.5)
     out[bad] = first.normals[bad]
@@ -1154,6 +1134,21 @@ def _corrected_normals(first):
 
 
 CurvatureField = DiffGeo  # the same class under the name used in the design notes
+
+
+def _scatter_corners(F, X, n):
+    """Per-vertex sums ``out[i] = Σ X[f, k]`` over the corners ``(f, k)`` with ``F[f, k] = i``, for per-corner
+    values ``X`` (m, 3, d) -> (n, d).
+
+    Each component is one ``np.bincount`` over ``F.ravel()``: the corners are added in the order ``3 f + k``
+    (face by face), the order in which the compiled kernels (:mod:`meshlines._kernels`) scatter them, so that
+    both give the same numbers.
+    """
+    idx = F.ravel()
+    out = np.empty((n, X.shape[2]))
+    for j in range(X.shape[2]):
+        out[:, j] = np.bincount(idx, weights=X[:, :, j].ravel(), minlength=n)
+    return out
 
 
 def _ro(a):

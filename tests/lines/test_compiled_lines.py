@@ -220,20 +220,16 @@ def test_gate_pieces_match_the_numpy_reference():
 
 
 def test_kernel_angles_computed_inline_equal_the_mesh_angles(bumpy_torus):
-    """The compiled areas and normal correction give the same numbers whether they read the mesh's corner
-    angles or compute them face by face."""
+    """The compiled normal correction gives the same numbers whether it reads the mesh's corner angles or
+    computes them face by face."""
     from meshlines import _kernels as K
     from meshlines.diffgeo import _arg
 
     m = _fresh(bumpy_torus)
     geo = DiffGeo(m, normals="max")
-    V, F, Nf, A = _arg(m.V), _arg(m.F), _arg(m.face_normals), _arg(m.face_areas)
+    V, F, Nf = _arg(m.V), _arg(m.F), _arg(m.face_normals)
     none = _arg(np.empty((0, 3)))
     ang = _arg(m.corner_angles)
-    for a, b in zip(
-        K.voronoi_areas(V, F, ang, A, m.n_vertices), K.voronoi_areas(V, F, none, A, m.n_vertices)
-    ):
-        assert np.array_equal(a, b)
     N1 = _arg(geo.normals)
     u, v = (_arg(x) for x in geo.frames)
     II = _arg(geo.curvature_tensor)
