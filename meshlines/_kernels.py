@@ -382,11 +382,28 @@ def curvature_tensor(V, F, Nf, N, U, W, n):
 
 
 @njit(**_JIT)
+def _half_angle(h, B, r):
+    """``(cos θ, sin θ)`` for ``θ = atan2(B, h) / 2 ∈ [−π/2, π/2]`` and ``r = hypot(h, B)``, without a
+    trigonometric call (``diffgeo._half_angle``, the same operations): from ``cos 2θ = h/r`` the larger of
+    ``cos θ = sqrt((1 + h/r)/2)`` (``h ≥ 0``) and ``|sin θ| = sqrt((1 − h/r)/2)`` (``h < 0``, sign of ``B``),
+    the other one as ``B / (2 r ·)``; ``(1, 0)`` where ``r = 0``, NaN where ``r`` is NaN."""
+    if r > 0:
+        if h >= 0:
+            c = math.sqrt(0.5 * (1.0 + h / r))
+            return c, B / (2.0 * r * c)
+        s = math.copysign(math.sqrt(0.5 * (1.0 - h / r)), B)
+        return B / (2.0 * r * s), s
+    if r == 0:
+        return 1.0, 0.0
+    return np.nan, np.nan
+
+
+@njit(**_JIT)
 def principal_frame(II, U, W, N):
     """Principal curvatures ``k1 ≥ k2`` and unit directions ``d1``, ``d2 = n × d1`` from the tensors ``II``
-    (n, 3) in the frames ``U, W`` (n, 3), as ``DiffGeo.principal`` computes them with numpy: ``H ± hypot((A −
-    C)/2, B)``, ``d1 = cos θ u + sin θ v`` with ``θ = atan2(2B, A − C)/2`` (the same libm calls, so the same
-    numbers)."""
+    (n, 3) in the frames ``U, W`` (n, 3), as ``DiffGeo.principal`` computes them with numpy: ``H ± r`` with
+    ``r = hypot((A − C)/2, B)``, ``d1 = cos θ u + sin θ v`` with ``θ = atan2(2B, A − C)/2`` by
+    :func:`_half_angle` (the same numbers)."""
     n = II.shape[0]
     k1 = np.empty(n)
     k2 = np.empty(n)
@@ -395,11 +412,11 @@ def principal_frame(II, U, W, N):
     for i in range(n):
         A, B, C = II[i, 0], II[i, 1], II[i, 2]
         H = 0.5 * (A + C)
-        r = math.hypot(0.5 * (A - C), B)
-        th = 0.5 * math.atan2(2.0 * B, A - C)
+        h = 0.5 * (A - C)
+        r = math.hypot(h, B)
         k1[i] = H + r
         k2[i] = H - r
-        c, s = math.cos(th), math.sin(th)
+        c, s = _half_angle(h, B, r)
         x, y, z = c * U[i, 0] + s * W[i, 0], c * U[i, 1] + s * W[i, 1], c * U[i, 2] + s * W[i, 2]
         d1[i, 0], d1[i, 1], d1[i, 2] = x, y, z
         nx, ny, nz = N[i, 0], N[i, 1], N[i, 2]

@@ -899,14 +899,16 @@ class DiffGeo:
         return self._eigen_values()
 
     def _eigen_values(self):
-        """``(k1, k2, theta)`` from the curvature tensor (:attr:`_eigen` if cached, else not kept)."""
+        """``(k1, k2, cos θ, sin θ)`` from the curvature tensor, ``θ = atan2(2B, A − C)/2`` the angle of
+        ``d1`` from ``u`` (:attr:`_eigen` if cached, else not kept)."""
         if "_eigen" in self.__dict__:
             return self.__dict__["_eigen"]
         A, B, C = self.curvature_tensor.T
         H = 0.5 * (A + C)
-        r = np.hypot(0.5 * (A - C), B)
-        theta = 0.5 * np.arctan2(2.0 * B, A - C)
-        return H + r, H - r, theta
+        h = 0.5 * (A - C)
+        r = np.hypot(h, B)
+        c, s = _half_angle(h, B, r)
+        return H + r, H - r, c, s
 
     @cached_property
     def principal(self) -> Principal:
@@ -917,9 +919,9 @@ class DiffGeo:
                 _arg(self.curvature_tensor), _arg(self.frames[0]), _arg(self.frames[1]), _arg(self.normals)
             )
             return Principal(_ro(k1), _ro(k2), _ro(d1), _ro(d2))
-        k1, k2, theta = self._eigen
+        k1, k2, c, s = self._eigen
         u, v = self.frames
-        d1 = np.cos(theta)[:, None] * u + np.sin(theta)[:, None] * v
+        d1 = c[:, None] * u + s[:, None] * v
         d2 = _cross(self.normals, d1)
         return Principal(_ro(k1), _ro(k2), _ro(d1), _ro(d2))
 
@@ -1042,8 +1044,7 @@ class DiffGeo:
         Cp = self.__dict__.get("derivative_principal")
         if Cp is not None:
             return Cp
-        _, _, theta = self._eigen_values()
-        c, s = np.cos(theta), np.sin(theta)
+        _, _, c, s = self._eigen_values()
         e0 = np.stack([c, s], axis=1)
         e1 = np.stack([-s, c], axis=1)
         return _ro(change_cubic_basis(self.derivative_tensor, e0, e1))
@@ -1067,11 +1068,11 @@ class DiffGeo:
         for a in range(0, C.shape[0], _CHUNK):
             sl = slice(a, a + _CHUNK)
             if eig is not None:
-                theta = eig[2][sl]
+                c, s = eig[2][sl], eig[3][sl]
             else:
                 A, B, Cc = self.curvature_tensor[sl].T
-                theta = 0.5 * np.arctan2(2.0 * B, A - Cc)  # as in _eigen_values
-            c, s = np.cos(theta), np.sin(theta)
+                h = 0.5 * (A - Cc)  # as in _eigen_values
+                c, s = _half_angle(h, B, np.hypot(h, B))
             e0 = np.stack([c, s], axis=1)
             e1 = np.stack([-s, c], axis=1)
             Cs = C[sl]
@@ -1134,6 +1135,31 @@ def _corrected_normals(first):
 
 
 CurvatureField = DiffGeo  # the same class under the name used in the design notes
+
+
+def _half_angle(h, B, r):
+    """``(cos θ, sin θ)`` for ``θ = atan2(B, h) / 2 ∈ [−π/2, π/2]`` and ``r = hypot(h, B)`` (arrays), without
+    trigonometric calls: ``cos 2θ = h / r`` gives the larger of ``cos θ = sqrt((1 + h/r)/2)`` (where ``h ≥ 0``)
+    and ``|sin θ| = sqrt((1 − h/r)/2)`` (where ``h < 0``, with the sign of ``B``), and the other follows from
+    ``sin 2θ = B / r`` as ``B / (2 r ·)``. ``(1, 0)`` where ``r = 0`` (umbilics: any direction), NaN where
+    ``r`` is NaN. The compiled :func:`meshlines._kernels._half_angle` does the same operations.
+
+    Examples
+    --------
+    >>> c, s = _half_angle(np.array([1.0, -1.0, 0.0]), np.array([1.0, 1.0, 0.0]), np.array([2**0.5, 2**0.5, 0.0]))
+    >>> np.allclose(c, np.cos([np.pi / 8, 3 * np.pi / 8, 0.0])), np.allclose(s, np.sin([np.pi / 8, 3 * np.pi / 8, 0.0]))
+    (True, True)
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pos = h >= 0
+        cp = np.sqrt(0.5 * (1.0 + h / r))
+        sn = np.copysign(np.sqrt(0.5 * (1.0 - h / r)), B)
+        c = np.where(pos, cp, B / (2.0 * r * sn))
+        s = np.where(pos, B / (2.0 * r * cp), sn)
+    umb = r == 0
+    c = np.where(r > 0, c, np.where(umb, 1.0, np.nan))
+    s = np.where(r > 0, s, np.where(umb, 0.0, np.nan))
+    return c, s
 
 
 def _scatter_corners(F, X, n):

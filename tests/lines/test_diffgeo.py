@@ -5,6 +5,9 @@ Sign convention under test: S = dn, so a sphere with outward normals has k1 = k2
 upward normals that is convex from below has negative curvature.
 """
 
+import functools
+import math
+
 import numpy as np
 import pytest
 
@@ -402,6 +405,51 @@ def test_compiled_kernel_matches_numpy_reference(name, normals):
     _close(fast._face_edge_perp, ref._face_edge_perp)
     for a, b in zip(fast.principal, ref.principal):
         _close(a, b, rtol=1e-9)  # directions: up to the conditioning of the eigenvectors
+
+
+@functools.lru_cache(maxsize=1)
+def _numpy_reproduces_the_scalar_code():
+    """Whether numpy computes here what the compiled kernels' scalar code computes, on random samples: the
+    three-product sums of ``np.einsum`` as ``(p0 + p2) + p1`` and ``np.arctan2``, ``np.hypot`` as numba's
+    ``math.atan2`` and ``math.hypot`` (libm's). Where they do (the development machine), the compiled kernels
+    must equal the numpy reference bit for bit; a platform with other (SIMD) variants of these functions gets
+    the 1e-12 comparison above only."""
+    from numba import njit
+
+    @njit(cache=False)
+    def scalar(a, b):
+        n = a.shape[0]
+        out = np.empty((n, 3))
+        for i in range(n):
+            out[i, 0] = (a[i, 0] * b[i, 0] + a[i, 2] * b[i, 2]) + a[i, 1] * b[i, 1]
+            out[i, 1] = math.atan2(a[i, 0], b[i, 0])
+            out[i, 2] = math.hypot(a[i, 0], b[i, 0])
+        return out
+
+    rng = np.random.default_rng(3)
+    a, b = rng.standard_normal((2, 4000, 3)) * np.exp(rng.uniform(-20, 20, (2, 4000, 1)))
+    y, x = a[:, 0], b[:, 0]
+    ref = np.stack([np.einsum("...i,...i->...", a, b), np.arctan2(y, x), np.hypot(y, x)], axis=1)
+    return bool(np.array_equal(scalar(a, b), ref))
+
+
+@pytest.mark.parametrize("name", sorted(KERNEL_MESHES))
+@pytest.mark.parametrize("normals", ["corrected", "max", "area", "explicit"])
+def test_compiled_kernel_is_bit_identical_to_the_numpy_reference(name, normals):
+    """The compiled kernels follow the reference's order of operations (corner sums in face order,
+    cotangents ``(u·w)/(2A)``, the half-angle principal frame): the same numbers, not merely close ones."""
+    if not _numpy_reproduces_the_scalar_code():
+        pytest.skip("numpy's einsum, arctan2 or hypot differ from the scalar code here: 1e-12 check only")
+    if normals == "explicit":
+        V, _ = KERNEL_MESHES[name]
+        normals = np.random.default_rng(1).standard_normal(V.shape) * 0.1 + [0.0, 0.0, 1.0]
+    fast, ref = _pair(name, normals)
+    for attr in ("normals", "corner_areas", "vertex_areas", "corner_weights", "curvature_tensor"):
+        assert np.array_equal(getattr(fast, attr), getattr(ref, attr)), attr
+    assert np.array_equal(fast.derivative_tensor, ref.derivative_tensor)
+    for a, b in zip((*fast.frames, *fast.principal), (*ref.frames, *ref.principal)):
+        assert np.array_equal(a, b)
+    assert np.array_equal(fast.dominant_derivative, ref.dominant_derivative)
 
 
 def test_compiled_kernel_handles_unreferenced_and_degenerate_parts():
