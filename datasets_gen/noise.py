@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from meshlines._validation import check_in_range, check_mesh_arrays, check_rng, check_vertices
+from meshlines._validation import check_choice, check_in_range, check_mesh_arrays, check_rng, check_vertices
 
 from ._mesh_utils import mean_edge_length, vertex_normals
 
@@ -59,6 +59,16 @@ def _surface_parts(surface, *, name="surface"):
     return check_vertices(V, name=f"{name}.V"), height
 
 
+NOISE_DISTRIBUTIONS = ("uniform", "gaussian")
+
+
+def _draw(gen, distribution, gamma, size):
+    check_choice(distribution, NOISE_DISTRIBUTIONS, name="distribution")
+    if distribution == "gaussian":
+        return gen.normal(0.0, gamma, size=size)
+    return gen.uniform(-gamma, gamma, size=size)
+
+
 def parametric_noise(
     surface: PolynomialSurface,
     gamma: float,
@@ -66,6 +76,7 @@ def parametric_noise(
     fixed: ArrayLike | None = None,
     rng: int | np.random.Generator | None = None,
     recompute_height: bool = True,
+    distribution: str = "uniform",
 ) -> NDArray[np.float64]:
     """Jitter the vertices of a height field in the parameter domain: x, y += U[−γ, γ].
 
@@ -82,6 +93,10 @@ def parametric_noise(
     recompute_height : bool, optional
         If True (default) z is re-evaluated as f(x', y'), so the vertex stays on the graph (a pure tangential
         jitter of the smooth surface). If False z keeps its old value and the vertex leaves the graph.
+    distribution : {'uniform', 'gaussian'}, optional
+        ``'uniform'`` (default): U[−γ, γ] per coordinate, the source's "range of [−γ, γ]". ``'gaussian'``:
+        N(0, γ²) per coordinate, a heavier-tailed reading kept for the Table 1 protocol study
+        (``docs/reconstruction.md``, "Noise protocol").
 
     Returns
     -------
@@ -108,7 +123,7 @@ def parametric_noise(
     gamma = check_in_range(gamma, 0.0, None, name="gamma")
     mask = _check_fixed(fixed, V.shape[0])
     gen = check_rng(rng)
-    d = gen.uniform(-gamma, gamma, size=(V.shape[0], 2))
+    d = _draw(gen, distribution, gamma, (V.shape[0], 2))
     out = V.copy()
     move = ~mask
     out[move, :2] += d[move]
@@ -123,6 +138,7 @@ def geometric_noise(
     *,
     fixed: ArrayLike | None = None,
     rng: int | np.random.Generator | None = None,
+    distribution: str = "uniform",
 ) -> NDArray[np.float64]:
     """Jitter vertices along the codomain of a height field: z += U[−γ, γ].
 
@@ -136,6 +152,8 @@ def geometric_noise(
         Vertices that keep their position.
     rng : int or numpy.random.Generator, optional
         Seed or generator.
+    distribution : {'uniform', 'gaussian'}, optional
+        U[−γ, γ] (default) or N(0, γ²), as in :func:`parametric_noise`.
 
     Returns
     -------
@@ -159,7 +177,7 @@ def geometric_noise(
     gamma = check_in_range(gamma, 0.0, None, name="gamma")
     mask = _check_fixed(fixed, V.shape[0])
     gen = check_rng(rng)
-    d = gen.uniform(-gamma, gamma, size=V.shape[0])
+    d = _draw(gen, distribution, gamma, V.shape[0])
     out = V.copy()
     out[~mask, 2] += d[~mask]
     return out

@@ -24,7 +24,12 @@ Reconstruction choices ([DERIVED] in the spec; the defaults are marked)
     first"): soft thresholding, κ_d,i = max(|κ⁰_i| − c, 0) with the c >= 0 for which Σ κ_d,i = t·K0, so small
     turns get the target 0 and equal turns equal targets (on the clean zig-zag it equals ``per_point``); not
     the default: on Table 1 it changes K'/K0 and d by less than the spread between surfaces
-    (``docs/reconstruction.md``, "Dynamics"). Runs in the reference engine.
+    (``docs/reconstruction.md``, "Dynamics"). Runs in the reference engine. ``"lowpass"`` (the other reading
+    of "noise kinks go first"): the signed κ⁰ along the curve is low-passed by ``lowpass_passes`` passes of
+    the binomial filter (1, 2, 1)/4 (end points and pinned points count as 0), and κ_d,i = c·|LP(κ⁰)_i| with
+    the c for which Σ κ_d,i = t·K0, so isolated turns of alternating sign (noise) get small targets and
+    turns that agree with their neighbours keep theirs; not the default (``docs/reconstruction.md``,
+    "Noise protocol"). Runs in the reference engine.
 ``tau_mode``
     ``"curvature"`` (default): relocate only if |κ_i| > κ_d,i and |κ_i| − κ_d,i > τ·κ_d,i (for κ_d = 0:
     |κ_i| > 1e-9). ``"angle"``: compare the inner side angle with the desired angle φ_i, relocating only if it
@@ -197,7 +202,7 @@ _BISECT = 40
 _SLEEVE_PASSES = 200  # strip passes per iteration with straighten="sleeve"
 _HISTORY_CHUNK = 1024  # iterations per call of the compiled engine (the history is allocated per chunk)
 
-DESIRED = ("per_point", "length_weighted", "uniform", "shrink")
+DESIRED = ("per_point", "length_weighted", "uniform", "shrink", "lowpass")
 TAU_MODES = ("curvature", "angle")
 STEPS = ("desired", "full", "damped", "fixed", "bounded", "bounded_full")
 REGIONS = ("rollback", "freeze")
@@ -243,6 +248,24 @@ def _desired_crossing(P, Q, ell, s, s_end, kd):
             if best is None or abs(u - s) < abs(best - s):
                 best = u
     return best
+
+
+def _lowpass_targets(signed0, fixed, total, passes, closed):
+    """``desired="lowpass"``: κ_d,i = c·|LP(κ⁰)_i| with Σ κ_d,i = ``total`` (see the module documentation)."""
+    x = np.array([0.0 if f else float(k) for k, f in zip(signed0, fixed)])
+    for _ in range(passes):
+        if closed:
+            x = 0.25 * np.roll(x, 1) + 0.5 * x + 0.25 * np.roll(x, -1)
+        else:
+            y = 0.5 * x
+            y[1:] += 0.25 * x[:-1]
+            y[:-1] += 0.25 * x[1:]
+            x = y
+    a = np.where(np.asarray(fixed), 0.0, np.abs(x))
+    s_all = float(a.sum())
+    if s_all <= 0.0 or total <= 0.0:
+        return [0.0] * len(a)
+    return [float(v) for v in a * (total / s_all)]
 
 
 def _shrunk_targets(kappa0, total):
@@ -420,6 +443,7 @@ class CurveSmoother:
         straighten: str = "none",
         fan_merge: str = "free",
         full_below: float = 0.0,
+        lowpass_passes: int = 2,
         pinned: str | Sequence[int] | None = None,
         callback: Callable[..., Any] | None = None,
     ) -> SmoothingResult:
@@ -450,6 +474,8 @@ class CurveSmoother:
         full_below : float in [0, 1]
             With a bounded step, moves whose desired displacement is at most this many edge lengths are not
             capped (0, the default: every move is capped).
+        lowpass_passes : int >= 1
+            Passes of the (1, 2, 1)/4 filter for ``desired="lowpass"`` (ignored otherwise).
         safeguard_tol : float >= 0
             Relative tolerance of the per-move monotonicity safeguard (on the local sum of |κ|).
         growth_tol : float >= 0
@@ -504,6 +530,7 @@ class CurveSmoother:
         straighten = check_choice(straighten, STRAIGHTEN, name="straighten")
         fan_merge = check_choice(fan_merge, FAN_MERGES, name="fan_merge")
         full_below = check_in_range(full_below, 0.0, 1.0, name="full_below")
+        lowpass_passes = check_int(lowpass_passes, name="lowpass_passes", minimum=1)
         curve = curve_on_mesh(m, curve, closed=closed)
         pinned = _check_pinned(pinned, curve)
         params = dict(
@@ -526,6 +553,7 @@ class CurveSmoother:
             straighten=straighten,
             fan_merge=fan_merge,
             full_below=full_below,
+            lowpass_passes=lowpass_passes,
             pinned=pinned,
         )
         if callback is not None and not callable(callback):
@@ -746,13 +774,14 @@ class _Run:
         for k in p["pinned"]:
             pts[k].fixed = True
         self.pts = pts
-        kappa0 = [abs(k) for k in self.curvatures()]
+        signed0 = self.curvatures()
+        kappa0 = [abs(k) for k in signed0]
         self.K0 = float(sum(kappa0))
         self.L0 = self.length()
         self.N0 = len(pts)
-        self.compute_desired_angles(kappa0)
+        self.compute_desired_angles(kappa0, signed0)
 
-    def compute_desired_angles(self, kappa0=None):
+    def compute_desired_angles(self, kappa0=None, signed0=None):
         """computeDesiredAngles: the per-point desired curvature κ_d,i (the desired angle follows from it)."""
         t, mode = self.p["t"], self.p["desired"]
         pts = self.pts
@@ -761,6 +790,11 @@ class _Run:
                 cp.kd = t * k
         elif mode == "shrink":
             kd = _shrunk_targets([0.0 if cp.fixed else k for cp, k in zip(pts, kappa0)], t * self.K0)
+            for cp, k in zip(pts, kd):
+                cp.kd = k
+        elif mode == "lowpass":
+            fixed = [cp.fixed for cp in pts]
+            kd = _lowpass_targets(signed0, fixed, t * self.K0, self.p["lowpass_passes"], self.closed)
             for cp, k in zip(pts, kd):
                 cp.kd = k
         elif mode == "uniform":
@@ -778,7 +812,7 @@ class _Run:
                 a = X[i - 1] if (i > 0 or self.closed) else X[i]
                 b = X[(i + 1) % n] if (i < n - 1 or self.closed) else X[i]
                 cp.kd = dens * 0.5 * (np.linalg.norm(X[i] - a) + np.linalg.norm(b - X[i]))
-        if mode in ("per_point", "shrink") and kappa0 is None:
+        if mode in ("per_point", "shrink", "lowpass") and kappa0 is None:
             raise RuntimeError("per-point desired curvature needs the initial curvatures")
 
     # --------------------------------------------------------------------------------------------
@@ -2145,4 +2179,5 @@ class Lawonn2014(_SolverEntry):
         straighten="none",
         fan_merge="free",
         full_below=0.0,
+        lowpass_passes=2,
     )

@@ -463,7 +463,7 @@ def write_report(
         add_table("table1", t1, what)
         add_figure("table1", plot_table1, t1, what=f"{len(t1_rows)} trials of {method}",
                    params=_param_summary(t1_rows) or params)  # fmt: skip
-        findings.extend([score.sentence, score.fold_text])
+        findings.extend([score.sentence, score.structure_text, score.spread_text, score.fold_text])
         findings.extend(_table1_findings(t1))
     summary = _summary_table(rows, meta, confidence)
     if summary is not None:

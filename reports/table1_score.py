@@ -29,7 +29,8 @@ from .paper import TABLE1_KEYS
 from .table import Table
 
 __all__ = ["TOLERANCES", "table1_verdicts", "scorecard_sentence", "fold_summary", "fold_sentence",
-           "scorecard_table"]  # fmt: skip
+           "scorecard_table", "structural_checks", "structural_sentence", "k0_spread",
+           "k0_spread_sentence"]  # fmt: skip
 
 #: The default tolerances: K'/K0 absolute, d as a factor, K0 relative.
 TOLERANCES = {"ratio_tol": 0.05, "d_factor": 1.5, "k0_rel": 0.05}
@@ -347,6 +348,146 @@ def fold_sentence(summary, *, rings=2):
 # the report's table
 
 
+#: Tolerances of the structural checks: rows 2 and 3 "nearly identical" (K' within 3 %), rows 1 and 4
+#: "identical" (K' and d within 0.5 %, the paper's printed 6.47 / 6.48 differ by 0.15 %).
+STRUCTURE_TOLERANCES = {"rows_2_3": 0.03, "rows_1_4": 0.005}
+
+
+def _by_row(comparison):
+    return {int(r["row"]): r for r in getattr(comparison, "rows", comparison) if (r.get("n") or 0) > 0}
+
+
+def structural_checks(comparison, *, paper=False):
+    """The four structural properties of the paper's Table 1, checked on ours (or on the paper's own values).
+
+    Parameters
+    ----------
+    comparison : Table or list of dict
+        Table 1 comparison rows (:func:`~meshlines.reports.table1_comparison`): ``row``, ``n``, ``t``,
+        ``kappa_after``, ``ratio``, ``hausdorff_x100`` and their ``_paper`` values.
+    paper : bool, optional
+        Check the paper's printed values instead of ours (they pass all four; a test guards that).
+
+    Returns
+    -------
+    list of dict
+        One per check, each with ``name``, ``text`` (what is checked), ``value`` (the measured figure, in
+        words) and ``pass`` (True, False, or None when a row it needs has no trials):
+
+        * ``rows_2_3``: rows 2 and 3 (n = 20, t = 0.1 and t = 0) end with K' within 3 % of each other;
+        * ``rows_1_4``: rows 1 and 4 (t = 0.5, n = 20 and 100) end with the same K' and d (within 0.5 %);
+        * ``below_half``: every t = 0.5 row ends with K'/K0 below 0.5;
+        * ``noise_d``: d at t = 0.5 with parametric (row 7) and with geometric noise (row 10) is below the
+          clean d (row 4).
+    """
+    rows = _by_row(comparison)
+    sfx = "_paper" if paper else ""
+
+    def val(r, key):
+        return to_float(rows[r].get(key + sfx)) if r in rows else math.nan
+
+    out = []
+    k2, k3 = val(2, "kappa_after"), val(3, "kappa_after")
+    rel = abs(k2 - k3) / max(abs(k2 + k3) / 2, 1e-300)
+    out.append(dict(name="rows_2_3", text="rows 2 and 3 end with K' within 3 % of each other",
+                    value=f"K' {k2:.2f} / {k3:.2f} ({100 * rel:.1f} %)",
+                    ok=rel <= STRUCTURE_TOLERANCES["rows_2_3"] if math.isfinite(rel) else None))  # fmt: skip
+    k1, k4, d1, d4 = (
+        val(1, "kappa_after"),
+        val(4, "kappa_after"),
+        val(1, "hausdorff_x100"),
+        val(4, "hausdorff_x100"),
+    )
+    rk = abs(k1 - k4) / max(abs(k1 + k4) / 2, 1e-300)
+    rd = abs(d1 - d4) / max(abs(d1 + d4) / 2, 1e-300)
+    worst = max(rk, rd)
+    out.append(dict(name="rows_1_4", text="rows 1 and 4 end with the same K' and d",
+                    value=f"K' {k1:.2f} / {k4:.2f}, d·10² {d1:.2f} / {d4:.2f}",
+                    ok=worst <= STRUCTURE_TOLERANCES["rows_1_4"] if math.isfinite(worst) else None))  # fmt: skip
+    half = [r for r in sorted(rows) if abs(to_float(rows[r].get("t")) - 0.5) < 1e-12]
+    ratios = [val(r, "ratio") for r in half]
+    fin = [x for x in ratios if math.isfinite(x)]
+    out.append(dict(name="below_half", text="every t = 0.5 row ends below K'/K0 = 0.5",
+                    value="K'/K0 " + ", ".join(f"{x:.3f}" for x in ratios),
+                    ok=(all(x < 0.5 for x in fin) if fin else None)))  # fmt: skip
+    d7, d10 = val(7, "hausdorff_x100"), val(10, "hausdorff_x100")
+    known = [x for x in (d7, d10) if math.isfinite(x)]
+    ok = all(x < d4 for x in known) if known and math.isfinite(d4) else None
+    out.append(dict(name="noise_d", text="d at t = 0.5 with either noise (rows 7, 10) is below the clean d (row 4)",
+                    value=f"d·10² {d7:.2f} (γp), {d10:.2f} (γg) against {d4:.2f} clean", ok=ok))  # fmt: skip
+    for c in out:
+        c["pass"] = c.pop("ok")
+    return out
+
+
+def structural_sentence(checks):
+    """The structural checks in one sentence (which hold, which fail, with the figures)."""
+    held = [c for c in checks if c["pass"] is True]
+    failed = [c for c in checks if c["pass"] is False]
+    parts = [f"Structural checks of the paper's Table 1: {len(held)} of {len(checks)} hold on ours."]
+    if held:
+        parts.append("Holding: " + "; ".join(f"{c['text']} ({c['value']})" for c in held) + ".")
+    if failed:
+        parts.append("Failing: " + "; ".join(f"{c['text']} ({c['value']})" for c in failed) + ".")
+    return " ".join(parts)
+
+
+#: Noise settings of Table 1 whose rows share a protocol (their K0 are means of independent surfaces).
+_K0_GROUPS = {"clean, δ = 0.25": (1, 2, 3, 4, 5, 6), "γp = 0.01": (7, 8, 9), "γg = 0.01": (10, 11, 12),
+              "δ = 0.75, γp = 0.02, γg = 0.03": (13, 14, 15)}  # fmt: skip
+
+
+def k0_spread(comparison, *, n_paper=50):
+    """Is the spread of the paper's K0 row means within a noise setting plausible under our per-surface sd?
+
+    The rows of one setting use independent draws of ``n_paper`` surfaces, so their K0 means scatter with the
+    standard error sd/√n. With our per-surface sd (pooled over the setting's rows) the paper's row means give
+    χ² = Σ (m_i − m̄)² / (sd²/n) with (rows − 1) degrees of freedom; a tiny p-value says the paper's K0 varies
+    from surface to surface far more than ours, i.e. the protocol differs (``docs/reconstruction.md``, H4).
+
+    Returns
+    -------
+    list of dict
+        One per setting with rows of ours: ``setting``, ``rows``, ``sd`` (ours, pooled), ``paper_means``,
+        ``chi2``, ``dof``, ``p`` and ``implied_sd`` (the per-surface sd that would make the paper's spread
+        typical: the sample sd of its row means times √n).
+    """
+    from scipy.stats import chi2 as _chi2
+
+    rows = _by_row(comparison)
+    out = []
+    for name, rr in _K0_GROUPS.items():
+        have = [r for r in rr if r in rows and math.isfinite(to_float(rows[r].get("kappa_before_sd")))]
+        if len(have) < 2:
+            continue
+        ns = [int(rows[r]["n"]) for r in have]
+        var = sum((n - 1) * to_float(rows[r]["kappa_before_sd"]) ** 2 for r, n in zip(have, ns)) / max(
+            sum(ns) - len(ns), 1
+        )
+        sd = math.sqrt(var)
+        pm = [to_float(rows[r]["kappa_before_paper"]) for r in rr]
+        mbar = sum(pm) / len(pm)
+        ss = sum((m - mbar) ** 2 for m in pm)
+        chi2 = ss / (var / n_paper) if var > 0 else math.inf
+        dof = len(pm) - 1
+        out.append(dict(setting=name, rows=rr, sd=sd, paper_means=pm, chi2=chi2, dof=dof,
+                        p=float(_chi2.sf(chi2, dof)), implied_sd=math.sqrt(ss / dof) * math.sqrt(n_paper)))  # fmt: skip
+    return out
+
+
+def k0_spread_sentence(spread):
+    """The K0 spread test in one sentence."""
+    if not spread:
+        return ""
+    cells = [f"{s['setting']}: paper's row means {', '.join(f'{m:.2f}' for m in s['paper_means'])}, our sd "
+             f"{s['sd']:.2f} per surface, p = {s['p']:.1g} (the paper's spread implies an sd of "
+             f"{s['implied_sd']:.1f})" for s in spread]  # fmt: skip
+    return (
+        "Spread of K0 between rows of one noise setting (each row a mean of 50 independent surfaces; χ² test "
+        "of the paper's row means under our per-surface sd): " + "; ".join(cells) + "."
+    )
+
+
 def scorecard_table(comparison, trial_rows=(), *, method="lawonn2014", fields=None, tolerances=None):
     """The per-row scorecard as a :class:`~meshlines.reports.Table`: ours vs. the paper, pass/fail each.
 
@@ -442,6 +583,10 @@ def scorecard_table(comparison, trial_rows=(), *, method="lawonn2014", fields=No
     tab = Table(rows, columns=columns, title="Table 1 scorecard", caption=caption, display=display)
     tab.sentence = sentence
     tab.fold_text = fold_text
+    tab.structure = structural_checks(recs)
+    tab.structure_text = structural_sentence(tab.structure)
+    tab.spread = k0_spread(recs)
+    tab.spread_text = k0_spread_sentence(tab.spread)
     tab.verdicts = verdicts
     tab.folds = folds
     return tab

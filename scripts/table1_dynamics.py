@@ -68,6 +68,7 @@ CANDIDATES = {
     "fm-shrink": dict(fan_merge="bounded", desired="shrink"),
     "fm-shrink-none": dict(fan_merge="bounded", desired="shrink", target_band="none"),
     "fm-bfull": dict(fan_merge="bounded", step="bounded_full"),
+    "lowpass": dict(desired="lowpass", target_band="none"),
 }
 
 

@@ -279,6 +279,11 @@ def cubic_polynomial(
     curve="hhdd9",
     n=41,
     fix_curve=False,
+    noise_distribution="uniform",
+    parametric_units="xy",
+    curve_after_noise=0,
+    retriangulate=False,
+    folds="keep",
 ):
     """A random cubic height field with noise and a fixed initial vertex path (Table 1 protocol).
 
@@ -298,6 +303,29 @@ def cubic_polynomial(
         Keep the initial path's vertices out of the noise (the Fig. 19 protocol); Table 1 moves all vertices
         (``docs/method.md`` §3.2), the default.
 
+    Other parameters
+    ----------------
+    The readings of the noise protocol below are kept for the Table 1 protocol study
+    (``docs/reconstruction.md``, "Noise protocol"); the defaults are the source's wording.
+
+    noise_distribution : {'uniform', 'gaussian'}, optional
+        U[−γ, γ] per coordinate (default, "a range of [−γ, γ]") or N(0, γ²) for both kinds of noise.
+    parametric_units : {'xy', 'unit_square'}, optional
+        ``'xy'`` (default): γ_p in the units of x, y ∈ [−1, 1]. ``'unit_square'``: γ_p in a [0, 1]² parameter
+        domain mapped onto [−1, 1]², so the jitter in x, y is 2·γ_p (γ_g stays in z units).
+    curve_after_noise : int, optional
+        0 (default): the initial curve is the fixed vertex path. k ≥ 1: the path is rebuilt *after* the noise
+        as Dijkstra legs on the noisy mesh through every k-th vertex of the fixed path (and its last).
+    retriangulate : bool, optional
+        Triangulate the noisy (x, y) positions anew (Delaunay) after the parametric noise, as a mesh generator
+        that triangulates the jittered samples would. Needs ``curve_after_noise >= 1`` (edges of the fixed path
+        may vanish).
+    folds : {'keep', 'resample'}, optional
+        Faces folded over in the (x, y) plane by the parametric noise (possible only for γ_p > 0.0177 on the
+        0.05 grid): ``'keep'`` (default) or ``'resample'``, which draws the parametric noise again (from the same
+        generator, so it stays seeded) until no face within 2 edge hops of the path is folded (at most 100
+        draws; ``info['noise_draws']`` records how many).
+
     Returns
     -------
     Problem
@@ -310,25 +338,80 @@ def cubic_polynomial(
         can cross the opposite edge of its triangles (2·γ_p·√2 < 0.05/√2).
     """
     from meshlines import Mesh
+    from meshlines._validation import check_choice, check_int
 
+    check_choice(noise_distribution, ("uniform", "gaussian"), name="noise_distribution")
+    check_choice(parametric_units, ("xy", "unit_square"), name="parametric_units")
+    check_choice(folds, ("keep", "resample"), name="folds")
+    curve_after_noise = check_int(curve_after_noise, name="curve_after_noise", minimum=0)
+    if retriangulate and not curve_after_noise:
+        raise ValueError(
+            "retriangulate: a new triangulation may drop edges of the fixed path; set curve_after_noise >= 1"
+        )
+    if fix_curve and (retriangulate or curve_after_noise):
+        raise ValueError(
+            "fix_curve: keeps the fixed path's vertices; it cannot be combined with a rebuilt curve"
+        )
     dg = _datasets_gen()
     surface = dg.random_cubic_surface(delta, rng=rng, n=n)
     path = np.asarray(dg.table1_initial_path(curve, n=n), dtype=np.int64)
     fixed = path if fix_curve else None
     V = surface.V
+    F = surface.F
+    draws = 0
     if parametric_noise > 0:
-        V = dg.parametric_noise(surface, parametric_noise, fixed=fixed, rng=rng)
+        gp = parametric_noise * (2.0 if parametric_units == "unit_square" else 1.0)
+        for attempt in range(1, 101):
+            draws = attempt
+            V = dg.parametric_noise(surface, gp, fixed=fixed, rng=rng, distribution=noise_distribution)
+            if (
+                folds == "keep"
+                or not parameter_plane_folds(surface.V, V, F, curve_vertices=path).near_curve.size
+            ):
+                break
+        else:
+            raise ValueError(
+                f"folds: 100 draws of parametric_noise={parametric_noise} all fold faces near the curve"
+            )
+        if retriangulate:
+            F = _delaunay_faces(V)
     if geometric_noise > 0:
-        V = dg.geometric_noise(V, geometric_noise, fixed=fixed, rng=rng)
-    mesh = Mesh(V, surface.F, name=f"cubic{n}")
-    folds = parameter_plane_folds(surface.V, V, surface.F, curve_vertices=path, rings=2)
+        V = dg.geometric_noise(V, geometric_noise, fixed=fixed, rng=rng, distribution=noise_distribution)
+    mesh = Mesh(V, F, name=f"cubic{n}")
+    # folds are measured against the clean grid's faces; a Delaunay triangulation of the noisy (x, y) has none
+    if F is surface.F:
+        fold = parameter_plane_folds(surface.V, V, F, curve_vertices=path, rings=2)
+        n_fold, n_near = int(fold.faces.size), int(fold.near_curve.size)
+    else:
+        n_fold = n_near = 0
     info = {
         "n": n,
         "coeffs": [float(c) for c in surface.coeffs],
-        "folded_faces": int(folds.faces.size),
-        "folded_near_curve": int(folds.near_curve.size),
+        "folded_faces": n_fold,
+        "folded_near_curve": n_near,
     }
+    if folds == "resample":
+        info["noise_draws"] = draws
+    if curve_after_noise:
+        from meshlines.initial_curves import dijkstra_curve
+
+        ctrl = [int(v) for v in path[::curve_after_noise]]
+        if ctrl[-1] != int(path[-1]):
+            ctrl.append(int(path[-1]))
+        rebuilt = dijkstra_curve(mesh, ctrl)
+        return Problem(mesh, rebuilt, h=float(surface.spacing), info=info)
     return Problem(mesh, _vertex_curve(mesh, path), h=float(surface.spacing), info=info)
+
+
+def _delaunay_faces(V):
+    """Delaunay triangulation of the (x, y) positions of ``V``, every face counter-clockwise seen from +z."""
+    from scipy.spatial import Delaunay
+
+    F = Delaunay(V[:, :2]).simplices.astype(np.int64)
+    a, b, c = V[F[:, 0], :2], V[F[:, 1], :2], V[F[:, 2], :2]
+    cw = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]) < 0
+    F[cw] = F[cw][:, [0, 2, 1]]
+    return F
 
 
 class ParameterFolds(NamedTuple):

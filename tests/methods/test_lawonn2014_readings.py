@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from meshlines.methods import CurveSmoother, smooth_curve
-from meshlines.methods.lawonn2014 import _shrunk_targets
+from meshlines.methods.lawonn2014 import _lowpass_targets, _shrunk_targets
 from meshlines.testing import cubic_height, graph_grid, vertex_curve, zigzag_path
 
 
@@ -43,6 +43,31 @@ def test_shrunk_targets_soft_threshold():
         # one threshold for all points that keep a target
         kept = out > 0
         assert np.ptp(np.abs(x)[kept] - out[kept]) < 1e-12
+
+
+def test_lowpass_targets_damp_alternating_turns_and_keep_the_total():
+    """(1, 2, 1)/4 passes of the signed κ⁰: alternating turns (noise) cancel, a bend of one sign survives."""
+    noise_then_bend = [0.0, 0.2, -0.2, 0.2, -0.2, 0.2, -0.2, 0.5, 0.5, 0.5, 0.5, 0.5, 0.0]
+    fixed = [True] + [False] * 11 + [True]
+    out = np.array(_lowpass_targets(noise_then_bend, fixed, 1.5, 1, closed=False))
+    assert out.sum() == pytest.approx(1.5, rel=1e-12) and out[0] == out[-1] == 0.0
+    # one pass by hand: interior alternating ±0.2 -> 0.5·0.2 − 0.25·0.2 − 0.25·0.2 = 0; the bend interior 0.5
+    lp = np.array([0.0, 0.05, 0.0, 0.0, 0.0, 0.0, 0.075, 0.325, 0.5, 0.5, 0.5, 0.375, 0.0])
+    np.testing.assert_allclose(out, lp * 1.5 / lp.sum(), rtol=1e-12, atol=1e-15)
+    # a closed loop of equal turns keeps equal targets; t·K0 = 0 gives zeros
+    loop = _lowpass_targets([0.3] * 8, [False] * 8, 1.2, 3, closed=True)
+    assert loop == pytest.approx([0.15] * 8, rel=1e-12)
+    assert _lowpass_targets(noise_then_bend, fixed, 0.0, 2, closed=False) == [0.0] * 13
+
+
+def test_lowpass_run_keeps_the_invariants(table1_case):
+    mesh, curve = table1_case
+    res = smooth_curve(mesh, curve, t=0.5, iterations=100, desired="lowpass", lowpass_passes=2)
+    Ks = [h["K"] for h in res.history]
+    assert all(b <= a * (1 + 1e-3) for a, b in zip(Ks, Ks[1:]))  # the whole-iteration guard's bound
+    assert res.reason == "target_reached" and res.K <= 0.5 * res.K0
+    with pytest.raises(ValueError, match="^lowpass_passes:"):
+        smooth_curve(mesh, curve, desired="lowpass", lowpass_passes=0)
 
 
 def test_shrink_equals_per_point_on_equal_turns():
@@ -87,6 +112,7 @@ def test_new_readings_run_in_the_reference_engine(table1_case):
         dict(desired="shrink"),
         dict(fan_merge="bounded"),
         dict(full_below=0.1),
+        dict(desired="lowpass"),
     ):
         solver = CurveSmoother(mesh)
         res = solver.smooth(curve, t=0.5, iterations=20, **opt)

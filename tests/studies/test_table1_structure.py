@@ -6,9 +6,10 @@ the first iteration with K ≤ t·K0, well before 20 iterations; and every t = 0
 from the stop rule ``target_band="none"`` and are checked here per surface on the study's own trials (the
 second on the δ = 0.25 rows only; it fails on rows 13–15).
 
-Two further properties of the paper do *not* hold for our reconstruction and are not tested (reported in
-``docs/reconstruction.md``): rows 2 and 3 (n = 20, t = 0.1 and t = 0) within 3 % in K' (ours differ by about
-4 %), and d(t = 0.5) under noise below the clean d (ours is about twice the clean d under parametric noise).
+Two further properties of the paper do *not* hold for our reconstruction (``docs/reconstruction.md``): rows 2
+and 3 (n = 20, t = 0.1 and t = 0) within 3 % in K' (ours differ by about 4 %), and d(t = 0.5) under noise below
+the clean d (ours is about twice the clean d under parametric noise). They are tested as strict expected
+failures, so a change of the method that makes either hold shows up as an unexpected pass.
 """
 
 from __future__ import annotations
@@ -70,3 +71,23 @@ def test_every_t_half_row_ends_below_one_half(quick_rows):
             assert r["K"] <= 0.5 * r["K0"] * (1 + 1e-12), (group, r["repetition"])
         mean_ratio = sum(r["K"] for r in runs) / sum(r["K0"] for r in runs)
         assert 0.4 < mean_ratio < 0.5, (group, mean_ratio)
+
+
+def _mean(rows, key):
+    return sum(r[key] for r in rows) / len(rows)
+
+
+@pytest.mark.xfail(strict=True, reason="ours differ by about 4 % (docs/reconstruction.md, H2)")
+def test_rows_2_and_3_end_within_3_percent(quick_rows):
+    k2 = _mean(_select(quick_rows, "n20-d0.25-clean", 0.1), "K")
+    k3 = _mean(_select(quick_rows, "n20-d0.25-clean", 0.0), "K")
+    assert abs(k2 - k3) <= 0.03 * (k2 + k3) / 2, (k2, k3)
+
+
+@pytest.mark.xfail(
+    strict=True, reason="noise makes our t = 0.5 runs move further (docs/reconstruction.md, H3)"
+)
+def test_noise_lowers_d_at_t_one_half(quick_rows):
+    clean = _mean(_select(quick_rows, "n100-d0.25-clean", 0.5), "hausdorff")
+    for group in ("n100-d0.25-p0.01", "n100-d0.25-g0.01"):
+        assert _mean(_select(quick_rows, group, 0.5), "hausdorff") < clean, group
