@@ -184,6 +184,10 @@ def test_demo_report_opens_with_the_scorecard(demo_report):
     at = [page.index(s) for s in (head, "<h2>Table 1 scorecard</h2>", "<h2>Run</h2>", "<h2>Table 1: ours")]
     assert at == sorted(at)
     assert "Folded meshes:" in page and "rows 13–15" in page and "kept as generated" in page
+    # the structural checks and the K0 spread test are stated beside the scorecard
+    for text in (page, md):
+        assert re.search(r"Structural checks of the paper's Table 1: \d of 4 hold on ours", text)
+        assert "Spread of K0 between rows of one noise setting" in text
     # the per-row table: one row per Table 1 row with its verdicts and the fold columns
     score = _csv_rows(demo_report.tables["table1_score"]["csv"])
     assert [int(r["row"]) for r in score] == list(range(1, 16))
