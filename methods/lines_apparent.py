@@ -167,9 +167,12 @@ def _kern_view_curvature(II, U, W, N, P, view, camera, perspective, min_c, q1, q
         cth[i] = c
 
 
-def _kern_view_curvature_lean(II, U, W, N, P, view, camera, perspective, min_c, q1, T, cth):
+def _kern_view_curvature_lean(II, U, W, N, P, view, camera, perspective, min_c, q0, q1, T, cth, phi, Tn):
     """``q1``, the tangent ``P⁻¹ t1`` and ``cos θ`` of :func:`_kern_view_curvature` (the same operations), without
-    the outputs that the extraction of :meth:`ApparentRidgeSolver.lines` does not read."""
+    the outputs that the extraction of :meth:`ApparentRidgeSolver.lines` does not read; and for the gradient
+    route of ``e`` the field ``φ = 1/(q1 + q0)`` and the unit tangents ``T / max(|T|, 1)`` (``|T|`` summed
+    ``(x² + y²) + z²``, as ``np.linalg.norm``), the numbers of the NumPy steps in
+    :meth:`ApparentRidgeSolver.fields`."""
     for i in range(II.shape[0]):
         if perspective:
             dx, dy, dz = camera[0] - P[i, 0], camera[1] - P[i, 1], camera[2] - P[i, 2]
@@ -213,9 +216,12 @@ def _kern_view_curvature_lean(II, U, W, N, P, view, camera, perspective, min_c, 
             tx, ty = tx / nrm, ty / nrm
         tw = wx * tx + wy * ty
         Tx, Ty = tx + beta * tw * wx, ty + beta * tw * wy  # P⁻¹ t in the tangent frame
-        for k in range(3):
-            T[i, k] = Tx * U[i, k] + Ty * W[i, k]
+        T0, T1, T2 = Tx * U[i, 0] + Ty * W[i, 0], Tx * U[i, 1] + Ty * W[i, 1], Tx * U[i, 2] + Ty * W[i, 2]
+        T[i, 0], T[i, 1], T[i, 2] = T0, T1, T2
         cth[i] = c
+        phi[i] = 1.0 / (s1 + q0)
+        tn = max(math.sqrt((T0 * T0 + T1 * T1) + T2 * T2), 1.0)
+        Tn[i, 0], Tn[i, 1], Tn[i, 2] = T0 / tn, T1 / tn, T2 / tn
 
 
 def _kern_gradient_derivative(V, F, Nf, Af, Nv, Wc, g, T, out):
@@ -251,20 +257,61 @@ def _kern_gradient_derivative(V, F, Nf, Af, Nv, Wc, g, T, out):
             out[i] += Wc[f, k] * (rx * T[i, 0] + ry * T[i, 1] + rz * T[i, 2])
 
 
-def _kern_e_gradient(V, F, Nf, Af, Nv, Wc, q1, q0, T, out):
-    """The field ``e`` of :func:`apparent_ridge_fields` by the gradient route in one call: ``φ = 1/(q1 +
-    q0)``, the unit tangents ``T / max(|T|, 1)`` (``|T|`` summed ``(x² + y²) + z²``, as ``np.linalg.norm``),
-    :func:`_kern_gradient_derivative`, ``e = −G`` with an exact zero replaced by ``1e-150`` (as
-    :meth:`ApparentRidgeSolver.lines` does); the same numbers as those NumPy steps."""
-    n = q1.shape[0]
-    phi = np.empty(n)
-    Tn = np.empty((n, 3))
-    for i in range(n):
-        phi[i] = 1.0 / (q1[i] + q0)
-        tn = max(math.sqrt((T[i, 0] * T[i, 0] + T[i, 1] * T[i, 1]) + T[i, 2] * T[i, 2]), 1.0)
-        Tn[i, 0], Tn[i, 1], Tn[i, 2] = T[i, 0] / tn, T[i, 1] / tn, T[i, 2] / tn
-    _kern_gradient_derivative(V, F, Nf, Af, Nv, Wc, phi, Tn, out)
-    for i in range(n):
+def _kern_gradient_tables(V, F, Nf, Nv):
+    """The view-independent factors of :func:`_kern_gradient_derivative`, per face corner ``(f, k)``: the
+    unscaled edge normal ``N_f × e_k`` (``e_k = p_{k+2} − p_{k+1}``) in ``[f, k, 0:3]`` and, for the rotation
+    taking ``N_f`` to ``n_i`` (``i = F[f, k]``), ``c = N_f·n_i`` in ``[f, k, 3]`` and ``w = N_f × n_i`` in
+    ``[f, k, 4:7]`` (the same expressions)."""
+    m = F.shape[0]
+    out = np.empty((m, 3, 7))
+    for f in range(m):
+        Nx, Ny, Nz = Nf[f, 0], Nf[f, 1], Nf[f, 2]
+        for k in range(3):
+            a, b = F[f, (k + 1) % 3], F[f, (k + 2) % 3]
+            ex, ey, ez = V[b, 0] - V[a, 0], V[b, 1] - V[a, 1], V[b, 2] - V[a, 2]
+            out[f, k, 0] = Ny * ez - Nz * ey
+            out[f, k, 1] = Nz * ex - Nx * ez
+            out[f, k, 2] = Nx * ey - Ny * ex
+            i = F[f, k]
+            nx, ny, nz = Nv[i, 0], Nv[i, 1], Nv[i, 2]
+            out[f, k, 3] = Nx * nx + Ny * ny + Nz * nz
+            out[f, k, 4] = Ny * nz - Nz * ny
+            out[f, k, 5] = Nz * nx - Nx * nz
+            out[f, k, 6] = Nx * ny - Ny * nx
+    return out
+
+
+def _kern_e_tables(F, Nf, Af, tab, Wc, phi, Tn, out):
+    """The field ``e`` of :func:`apparent_ridge_fields` by the gradient route: :func:`_kern_gradient_derivative`
+    of ``φ`` along the unit tangents ``Tn`` (from :func:`_kern_view_curvature_lean`) with its view-independent
+    factors read from :func:`_kern_gradient_tables` (the same operations, so the same numbers), then ``e =
+    −G`` with an exact zero replaced by ``1e-150`` (as :meth:`ApparentRidgeSolver.lines` does)."""
+    for i in range(out.shape[0]):
+        out[i] = 0.0
+    for f in range(F.shape[0]):
+        twoA = 2.0 * Af[f]
+        if not twoA > 1e-300:
+            continue
+        gx, gy, gz = 0.0, 0.0, 0.0
+        for k in range(3):
+            s = phi[F[f, k]] / twoA
+            gx += s * tab[f, k, 0]
+            gy += s * tab[f, k, 1]
+            gz += s * tab[f, k, 2]
+        for k in range(3):
+            i = F[f, k]
+            c, wx, wy, wz = tab[f, k, 3], tab[f, k, 4], tab[f, k, 5], tab[f, k, 6]
+            if 1.0 + c > 1e-12:
+                sc = (wx * gx + wy * gy + wz * gz) / (1.0 + c)
+                rx = gx * c + (wy * gz - wz * gy) + wx * sc
+                ry = gy * c + (wz * gx - wx * gz) + wy * sc
+                rz = gz * c + (wx * gy - wy * gx) + wz * sc
+            else:
+                Nx, Ny, Nz = Nf[f, 0], Nf[f, 1], Nf[f, 2]
+                d = gx * Nx + gy * Ny + gz * Nz
+                rx, ry, rz = gx - 2.0 * d * Nx, gy - 2.0 * d * Ny, gz - 2.0 * d * Nz
+            out[i] += Wc[f, k] * (rx * Tn[i, 0] + ry * Tn[i, 1] + rz * Tn[i, 2])
+    for i in range(out.shape[0]):
         g = -out[i]
         out[i] = 1e-150 if g == 0.0 else g
 
@@ -344,61 +391,71 @@ def _kern_candidates(F, e, T, q1, thr, skip, c, cull, out):
 def _kern_extract(V, F, Nf, e, Tg, q1, thr, skip, c, cull, max_test):
     """The extraction of :meth:`ApparentRidgeSolver.lines` in one pass over the faces: the candidate test of
     :func:`_kern_candidates`, the crossings and segments of ``zero_crossings_unsigned`` (its compiled kernels'
-    formulas), degenerate segments dropped, end point positions and strengths, and per segment whether it
-    passes the strength filter and (``max_test``) the test of :func:`_kern_maximum_test`.
+    formulas), degenerate segments dropped, end point positions and strengths, the strength filter and
+    (``max_test``) the test of :func:`_kern_maximum_test`.
 
-    Returns faces (s,), bary (s, 2, 3), positions (s, 2, 3), strength (s, 2) and keep (s,), in face order.
+    Returns the kept segments in face order, faces (s,), verts (s, 3), bary (s, 2, 3), positions (s, 2, 3)
+    and strength (s, 2), and for every segment with both end points on mesh vertices (kept or not, in the
+    same order) its output row (−1 if not kept) and its two vertices (smaller id first): the caller keeps one
+    copy of a segment along a mesh edge, the first (``lines._dedupe_edge_segments``).
     """
     m = F.shape[0]
     cand = np.empty(m, dtype=np.int64)
+    cmask = np.empty(m, dtype=np.int64)
     nc = 0
+    total = 0  # segments before the degenerate ones: one per face with two crossings, three with three
     for f in range(m):
         a, b, d = F[f, 0], F[f, 1], F[f, 2]
-        ok = not (skip[a] or skip[b] or skip[d])
-        ok = ok and (q1[a] > thr or q1[b] > thr or q1[d] > thr)
-        if cull:
-            ok = ok and (c[a] > 0.0 or c[b] > 0.0 or c[d] > 0.0)
-        cross = False
-        if ok:
-            for k in range(3):
-                x, y = F[f, k], F[f, (k + 1) % 3]
-                dd = Tg[x, 0] * Tg[y, 0] + Tg[x, 1] * Tg[y, 1] + Tg[x, 2] * Tg[y, 2]
-                if e[x] * e[y] * (-1.0 if dd < 0.0 else 1.0) < 0.0:
-                    cross = True
-        if cross:
+        if skip[a] or skip[b] or skip[d] or not (q1[a] > thr or q1[b] > thr or q1[d] > thr):
+            continue
+        if cull and not (c[a] > 0.0 or c[b] > 0.0 or c[d] > 0.0):
+            continue
+        # per edge j = (F[f, j], F[f, j + 1]): the products of T·T and e e, summed in the two orders of the
+        # candidate test, (p0 + p1) + p2, and of the crossings of zero_crossings_unsigned, (p0 + p2) + p1
+        ta0, ta1, ta2 = Tg[a, 0], Tg[a, 1], Tg[a, 2]
+        tb0, tb1, tb2 = Tg[b, 0], Tg[b, 1], Tg[b, 2]
+        td0, td1, td2 = Tg[d, 0], Tg[d, 1], Tg[d, 2]
+        ea, eb, ed = e[a], e[b], e[d]
+        p0, p1, p2 = ta0 * tb0, ta1 * tb1, ta2 * tb2
+        e0 = ea * eb
+        x0 = e0 * (-1.0 if (p0 + p1) + p2 < 0.0 else 1.0) < 0.0
+        y0 = e0 * (-1.0 if (p0 + p2) + p1 < 0 else 1.0) < 0
+        p0, p1, p2 = tb0 * td0, tb1 * td1, tb2 * td2
+        e1 = eb * ed
+        x1 = e1 * (-1.0 if (p0 + p1) + p2 < 0.0 else 1.0) < 0.0
+        y1 = e1 * (-1.0 if (p0 + p2) + p1 < 0 else 1.0) < 0
+        p0, p1, p2 = td0 * ta0, td1 * ta1, td2 * ta2
+        e2 = ed * ea
+        x2 = e2 * (-1.0 if (p0 + p1) + p2 < 0.0 else 1.0) < 0.0
+        y2 = e2 * (-1.0 if (p0 + p2) + p1 < 0 else 1.0) < 0
+        cnt = y0 + y1 + y2
+        if (x0 or x1 or x2) and cnt >= 2:
             cand[nc] = f
+            cmask[nc] = y0 | (y1 << 1) | (y2 << 2)
             nc += 1
-    # the number of segments: one per face with two crossings, three with three (before degenerate ones)
-    total = 0
-    for r in range(nc):
-        f = cand[r]
-        cnt = 0
-        for j in range(3):
-            p, q = F[f, j], F[f, (j + 1) % 3]
-            lo, hi = (p, q) if p < q else (q, p)
-            dd = (Tg[lo, 0] * Tg[hi, 0] + Tg[lo, 2] * Tg[hi, 2]) + Tg[lo, 1] * Tg[hi, 1]
-            if e[lo] * e[hi] * (-1.0 if dd < 0 else 1.0) < 0:
-                cnt += 1
-        total += 1 if cnt == 2 else (3 if cnt == 3 else 0)
+            total += 1 if cnt == 2 else 3
     faces = np.empty(total, dtype=np.int64)
+    verts = np.empty((total, 3), dtype=np.int64)
     bary = np.empty((total, 2, 3))
     pos = np.empty((total, 2, 3))
     strength = np.empty((total, 2))
-    keep = np.empty(total, dtype=np.bool_)
+    al_row = np.empty(total, dtype=np.int64)
+    al_v = np.empty((total, 2), dtype=np.int64)
+    na = 0
     crs = np.zeros(3, dtype=np.bool_)
     lam = np.zeros(3)
     tmp = np.empty((3, 2, 3))
     n = 0
     for r in range(nc):
         f = cand[r]
+        mask = cmask[r]
         for j in range(3):
-            p, q = F[f, j], F[f, (j + 1) % 3]
-            lo, hi = (p, q) if p < q else (q, p)
-            ea, eb = e[lo], e[hi]
-            dd = (Tg[lo, 0] * Tg[hi, 0] + Tg[lo, 2] * Tg[hi, 2]) + Tg[lo, 1] * Tg[hi, 1]
             crs[j] = False
             lam[j] = 0.0
-            if ea * eb * (-1.0 if dd < 0 else 1.0) < 0:
+            if (mask >> j) & 1:
+                p, q = F[f, j], F[f, (j + 1) % 3]
+                lo, hi = (p, q) if p < q else (q, p)
+                ea, eb = e[lo], e[hi]
                 crs[j] = True
                 t = abs(ea) / (abs(ea) + abs(eb))
                 lam[j] = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
@@ -410,7 +467,7 @@ def _kern_extract(V, F, Nf, e, Tg, q1, thr, skip, c, cull, max_test):
             _edge_bary(F, f, lam, j0, tmp, 0, 0)
             _edge_bary(F, f, lam, j1, tmp, 0, 1)
             ns = 1
-        elif cnt == 3:
+        else:
             for j in range(3):
                 _edge_bary(F, f, lam, j, tmp, j, 0)
                 for cc in range(3):
@@ -431,17 +488,19 @@ def _kern_extract(V, F, Nf, e, Tg, q1, thr, skip, c, cull, max_test):
                 nzsame = nzsame and (x0 > 0) == (x1 > 0)
             if same or (n0 == 1 and n1 == 1 and nzsame):
                 continue
-            faces[n] = f
             smax = -np.inf
             for end in range(2):
                 w0, w1, w2 = tmp[sg, end, 0], tmp[sg, end, 1], tmp[sg, end, 2]
-                bary[n, end, 0], bary[n, end, 1], bary[n, end, 2] = w0, w1, w2
-                for j in range(3):
-                    pos[n, end, j] = (w0 * V[i0, j] + w1 * V[i1, j]) + w2 * V[i2, j]
                 sv = (w0 * q1[i0] + w2 * q1[i2]) + w1 * q1[i1]
                 strength[n, end] = sv
                 smax = max(smax, sv)
             ok = smax > thr
+            if ok:  # end points and positions of the segments that pass the strength filter
+                for end in range(2):
+                    w0, w1, w2 = tmp[sg, end, 0], tmp[sg, end, 1], tmp[sg, end, 2]
+                    bary[n, end, 0], bary[n, end, 1], bary[n, end, 2] = w0, w1, w2
+                    for j in range(3):
+                        pos[n, end, j] = (w0 * V[i0, j] + w1 * V[i1, j]) + w2 * V[i2, j]
             if ok and max_test:  # _kern_maximum_test, with t = e P⁻¹ t1 at the face's vertices
                 ax, ay, az = pos[n, 0, 0], pos[n, 0, 1], pos[n, 0, 2]
                 dx, dy, dz = pos[n, 1, 0] - ax, pos[n, 1, 1] - ay, pos[n, 1, 2] - az
@@ -456,9 +515,21 @@ def _kern_extract(V, F, Nf, e, Tg, q1, thr, skip, c, cull, max_test):
                     tp = (tx * px + tz * pz) + ty * py
                     if not (side * tp < 0 or abs(side) <= tol):
                         ok = False
-            keep[n] = ok
-            n += 1
-    return faces[:n], bary[:n], pos[:n], strength[:n], keep[:n]
+            if n0 == 1 and n1 == 1:  # along a mesh edge: its two vertices
+                va, vb = -1, -1
+                for cc in range(3):
+                    if tmp[sg, 0, cc] > 0:
+                        va = F[f, cc]
+                    if tmp[sg, 1, cc] > 0:
+                        vb = F[f, cc]
+                al_row[na] = n if ok else -1
+                al_v[na, 0], al_v[na, 1] = min(va, vb), max(va, vb)
+                na += 1
+            if ok:
+                faces[n] = f
+                verts[n, 0], verts[n, 1], verts[n, 2] = i0, i1, i2
+                n += 1
+    return faces[:n], verts[:n], bary[:n], pos[:n], strength[:n], al_row[:na], al_v[:na]
 
 
 def _edge_bary(F, f, lam, j, out, s, end):
@@ -491,10 +562,6 @@ def _jit(fn):
             global _edge_bary
             if not hasattr(_edge_bary, "py_func"):
                 _edge_bary = njit(cache=True, nogil=True, error_model="numpy")(_edge_bary)
-        if fn is _kern_e_gradient:
-            global _kern_gradient_derivative
-            if not hasattr(_kern_gradient_derivative, "py_func"):
-                _kern_gradient_derivative = _jit(_kern_gradient_derivative)
         f = njit(cache=True, nogil=True, error_model="numpy")(fn)
         _COMPILED[fn.__name__] = f
     return f
@@ -591,10 +658,12 @@ class ApparentRidgeSolver:
     -----
     The view-independent data -- the curvature tensors of :class:`~meshlines.diffgeo.DiffGeo` (cached on the
     mesh), the Voronoi corner weights, the reference curvature ``q0`` of :func:`apparent_ridge_fields`,
-    boundary masks and length scales -- are computed once; each view then costs one compiled pass over the
-    vertices and two over the faces, plus the extraction on the few faces that can hold a segment (about
-    0.1 s for 10⁶ faces). :func:`apparent_ridges`, :func:`apparent_ridge_fields` and
-    :func:`view_dependent_curvature` use the solver cached on the mesh (:meth:`of`).
+    boundary masks, length scales and, on the first view, the view-independent factors of the gradient of
+    ``φ`` per face corner (edge normals and the rotations to the vertex tangent planes, 168 bytes a face) --
+    are computed once; each view then costs one compiled pass over the vertices and two over the faces, the
+    second of which extracts the segments on the faces that can hold one (about 0.1 s for 10⁶ faces).
+    :func:`apparent_ridges`, :func:`apparent_ridge_fields` and :func:`view_dependent_curvature` use the
+    solver cached on the mesh (:meth:`of`).
 
     Examples
     --------
@@ -618,6 +687,7 @@ class ApparentRidgeSolver:
         self.q0 = 1.0 / max(float(np.linalg.norm(P - P.mean(axis=0), axis=1).max()), 1e-300)
         self._boundary: dict[int, np.ndarray] = {}
         self._scales: dict[str, float] = {}
+        self._tables: np.ndarray | None = None
 
     @classmethod
     def of(cls, mesh: Mesh) -> ApparentRidgeSolver:
@@ -659,15 +729,23 @@ class ApparentRidgeSolver:
 
     def _lean_curvature(self, v, eye):
         """The ``q1``, ``tangent`` and ``ndotv`` of :meth:`curvature` (the same numbers, by
-        :func:`_kern_view_curvature_lean`); the other fields are None."""
+        :func:`_kern_view_curvature_lean`; the other fields are None), with ``φ = 1/(q1 + q0)`` and the unit
+        tangents of the gradient route."""
         geo, n = self.geo, self.mesh.n_vertices
         u, w = geo.frames
-        q1, T, cth = np.empty(n), np.empty((n, 3)), np.empty(n)
+        q1, T, cth, phi, Tn = np.empty(n), np.empty((n, 3)), np.empty(n), np.empty(n), np.empty((n, 3))
         _jit(_kern_view_curvature_lean)(
             geo.curvature_tensor, u, w, geo.normals, self.mesh.V, np.zeros(3) if v is None else v,
-            np.zeros(3) if eye is None else eye, eye is not None, MIN_NDOTV, q1, T, cth,
+            np.zeros(3) if eye is None else eye, eye is not None, MIN_NDOTV, self.q0, q1, T, cth, phi, Tn,
         )  # fmt: skip
-        return ViewDependentCurvature(q1, None, None, T, cth, None, None)
+        return ViewDependentCurvature(q1, None, None, T, cth, None, None), phi, Tn
+
+    def _gradient_tables(self):
+        """:func:`_kern_gradient_tables` of the mesh, computed on the first view (168 bytes a face)."""
+        if self._tables is None:
+            m = self.mesh
+            self._tables = _jit(_kern_gradient_tables)(m.V, m.F, m.face_normals, self.geo.normals)
+        return self._tables
 
     def fields(
         self,
@@ -715,26 +793,23 @@ class ApparentRidgeSolver:
         mesh = self.mesh
         if not (np.all(np.isfinite(e)) and np.all(np.isfinite(vc.tangent))):
             raise ValueError("values, directions: contain NaN or inf")
-        faces, bary, pos, strength, keep = _jit(_kern_extract)(
+        faces, verts, bary, pos, strength, al_row, al_v = _jit(_kern_extract)(
             mesh.V, mesh.F, mesh.face_normals, e, vc.tangent, vc.q1, T, self._near_boundary(rings), vc.ndotv,
             bool(cull), bool(maximum_test),
         )  # fmt: skip
-        if faces.size:
-            from meshlines import _kernels_lines
-
-            along = _kernels_lines.vertex_segments(bary)
-            if along.any():  # one copy of a segment along a mesh edge (lines._dedupe_edge_segments)
-                idx = np.flatnonzero(along)
-                v = np.where(bary[idx] > 0, mesh.F[faces[idx]][:, None, :], -1).max(axis=2)
-                _, first = np.unique(np.c_[v.min(axis=1), v.max(axis=1)], axis=0, return_index=True)
-                dup = along.copy()
-                dup[idx[first]] = False
-                keep &= ~dup
-        sel = np.flatnonzero(keep)
-        faces = faces[sel]
+        if al_row.size:  # one copy of a segment along a mesh edge, the first (lines._dedupe_edge_segments)
+            _, first = np.unique(al_v, axis=0, return_index=True)
+            dup = np.ones(al_row.size, dtype=bool)
+            dup[first] = False
+            drop = al_row[dup & (al_row >= 0)]
+            if drop.size:
+                keep = np.ones(faces.size, dtype=bool)
+                keep[drop] = False
+                sel = np.flatnonzero(keep)
+                faces, verts, bary, pos, strength = faces[sel], verts[sel], bary[sel], pos[sel], strength[sel]
         return LineSet._checked(
-            faces, mesh.F[faces], bary[sel], pos[sel], strength[sel], np.zeros(sel.size, dtype=np.int64),
-            (_LABEL,), mesh.n_vertices, mesh.n_faces, meta,
+            faces, verts, bary, pos, strength, np.zeros(faces.size, dtype=np.int64), (_LABEL,),
+            mesh.n_vertices, mesh.n_faces, meta,
         )  # fmt: skip
 
     def lines(
@@ -764,12 +839,11 @@ class ApparentRidgeSolver:
             raise TypeError(f"scale: expected a string or a positive number, got {type(scale).__name__}")
         L = self._length_scale(scale)
         if DiffGeo._kernels and derivative == "gradient":  # only q1, P⁻¹ t1, n·v and e are needed
-            vc = self._lean_curvature(v, eye)
+            vc, phi, Tn = self._lean_curvature(v, eye)
             e_fast = np.empty(mesh.n_vertices)
-            geo = self.geo
-            _jit(_kern_e_gradient)(
-                mesh.V, mesh.F, mesh.face_normals, mesh.face_areas, geo.normals, geo.corner_weights, vc.q1,
-                self.q0, vc.tangent, e_fast,
+            _jit(_kern_e_tables)(
+                mesh.F, mesh.face_normals, mesh.face_areas, self._gradient_tables(), self.geo.corner_weights,
+                phi, Tn, e_fast,
             )  # fmt: skip
         else:
             e_fast = None
