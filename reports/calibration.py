@@ -364,6 +364,18 @@ def score_table1(t1, *, rows=None, weights=None, floors=None):
     }
 
 
+def _structure_and_spread(t1):
+    """(structural checks holding, checks decided, smallest K0-spread p-value) of a variant's Table 1."""
+    from .table1_score import k0_spread, structural_checks
+
+    recs = list(getattr(t1, "rows", t1))
+    checks = structural_checks(recs)
+    decided = [c for c in checks if c["pass"] is not None]
+    spread = k0_spread(recs)
+    noisy = [x["p"] for x in spread if not x["setting"].startswith("clean")]
+    return sum(c["pass"] for c in decided), len(decided), (min(noisy) if noisy else math.nan)
+
+
 def _scorecard_count(t1, rows):
     """(rows passing all three scorecard tolerances, rows judged) among the Table 1 rows ``rows`` of ``t1``."""
     from .table1_score import table1_verdicts
@@ -570,6 +582,7 @@ def rank_variants(
         if not s["rows"]:
             continue
         n_pass, n_rows = _scorecard_count(t1, s["rows"])
+        held, decided, spread_p = _structure_and_spread(t1)
         rec = {
             "variant": label,
             "default": _is_default(v["config"], defaults),
@@ -578,6 +591,8 @@ def rank_variants(
             "score": s["score"],
             "n_pass": n_pass,
             "scorecard": f"{n_pass}/{n_rows}",
+            "structure": f"{held}/{decided}" if decided else "",
+            "k0_spread_p": spread_p,
             "n_outside": s["n_outside"],
             "n_cells": sum(s["n_cells"].values()),
             "config": json.dumps(v["config"], sort_keys=True, default=str),
@@ -593,7 +608,8 @@ def rank_variants(
     out.sort(key=lambda r: (math.isnan(r[sort_by]), r[sort_by], r["score"]))
     for i, r in enumerate(out, start=1):
         r["rank"] = i
-    columns = ["rank", "variant", "default", "rows", "n_trials", "score", "n_pass", "scorecard"]
+    columns = ["rank", "variant", "default", "rows", "n_trials", "score", "n_pass", "scorecard", "structure",
+               "k0_spread_p"]  # fmt: skip
     if bootstrap and out:
         columns += ["score_lo", "score_hi", "p_best"]
     columns += [f"term_{c}" for c in SCORE_COLUMNS] + ["n_outside", "n_cells", "config", "protocol"]
@@ -617,7 +633,8 @@ def rank_variants(
             {"label": "score 95 % (bootstrap)", "mean": "score", "ci": ("score_lo", "score_hi"), "digits": 3},
             {"label": "P(best)", "key": "p_best", "digits": 2},
         ]
-    display += [{"label": "rows pass", "key": "scorecard"}]
+    display += [{"label": "rows pass", "key": "scorecard"}, {"label": "structure", "key": "structure"},
+                {"label": "K0 spread p", "key": "k0_spread_p", "digits": 2}]  # fmt: skip
     display += [{"label": short[c], "key": f"term_{c}", "digits": 3} for c in SCORE_COLUMNS]
     display += [{"label": "cells *", "key": "n_outside"}, {"label": "cells", "key": "n_cells"}]
     scope = "each variant's rows" if wanted is None else f"Table 1 rows {_rows_text(wanted)}"
@@ -638,7 +655,11 @@ def rank_variants(
             "floor)); column terms beside it (K0, K', K'/K0, d·10², d % without the t = 0 rows, and the "
             "n = 20 → 100 change of K'/K0 and d, as a linear relative error); 'rows pass': scored Table 1 "
             "rows that pass the scorecard (K'/K0 within ±0.05, d within a factor 1.5, K0 within 5 %, "
-            ":mod:`meshlines.reports.table1_score`); 'cells *': scored cells whose "
+            ":mod:`meshlines.reports.table1_score`); 'structure': structural checks of the paper's Table 1 that "
+            "hold, of those the variant's rows decide (rows 2/3 within 3 %, rows 1/4 equal, t = 0.5 rows below "
+            "0.5, noisy d below clean d); 'K0 spread p': the smallest p-value of the χ² test of the paper's K0 "
+            "row means under the variant's per-surface sd, over the noise settings it ran; 'cells *': scored "
+            "cells whose "
             f"paper value lies outside our {100 * confidence:g} % interval; 'default': the method "
             "configuration equals the current lawonn2014 defaults." + boot
         ),
