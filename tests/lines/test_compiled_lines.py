@@ -64,6 +64,60 @@ def _same(x, y, *, strength_rtol=0.0):
     np.testing.assert_allclose(x.strength, y.strength, rtol=strength_rtol, atol=0.0)
 
 
+@pytest.mark.parametrize(
+    ("shape", "view"),
+    [("cylinder", (1.0, 0.0, 0.0)), ("sphere", (0.0, 0.0, 1.0))],
+)
+def test_apparent_ridges_along_mesh_edges_match_the_numpy_reference(shape, view):
+    """On symmetric meshes the apparent ridges run along mesh edges (both end points on vertices); the
+    compiled extraction keeps one copy of each such segment, the first in face order, like the reference."""
+    s = (
+        dg.cylinder(0.5, 2.0, n_around=32, n_along=16)
+        if shape == "cylinder"
+        else dg.sphere(1.0, subdivisions=3)
+    )
+    for kw in ({}, {"maximum_test": False, "threshold": 0.0, "min_integral": 0.0}):
+        fast = apparent_ridges(Mesh(s.V, s.F), view=view, **kw)
+        with reference():
+            ref = apparent_ridges(Mesh(s.V, s.F), view=view, **kw)
+        along = ((fast.bary > 0).sum(axis=2) == 1).all(axis=1)
+        assert along.sum() >= 10
+        v = np.where(fast.bary[along] > 0, fast.verts[along][:, None, :], -1).max(axis=2)
+        assert len({(min(a, b), max(a, b)) for a, b in v.tolist()}) == along.sum()  # no edge twice
+        assert np.array_equal(fast.faces, ref.faces) and np.array_equal(fast.bary, ref.bary)
+        assert np.abs(fast.positions - ref.positions).max() <= 1e-12
+        np.testing.assert_allclose(fast.strength, ref.strength, rtol=1e-15, atol=0.0)
+
+
+def test_apparent_ridge_extraction_keeps_one_copy_of_a_segment_along_an_edge():
+    """A field that vanishes on a line of vertices puts a segment along each mesh edge of the line in both
+    faces of the edge; the compiled extraction keeps one of the two, as the reference steps do
+    (zero_crossings_unsigned, the strength filter, the maximum test)."""
+    from meshlines.lines import zero_crossings_unsigned
+    from meshlines.methods.lines_apparent import ApparentRidgeSolver, ViewDependentCurvature, _maximum_test
+
+    g = dg.polynomial_graph([0, 0, 0, 0, 0, 0, 0], n=9)  # the plane z = 0, vertices on x = 0
+    m = Mesh(g.V, g.F)
+    x = m.V[:, 0]
+    n = m.n_vertices
+    e = np.full(n, -1.0)
+    e[x == 0] = 1e-150  # an exact zero, as lines() stores it
+    # t = e T points towards the line from both sides; T on the line is perpendicular to its neighbours'
+    T = np.zeros((n, 3))
+    T[:, 0] = np.sign(x)
+    T[x == 0, 1] = 1.0
+    q1 = np.ones(n)
+    vc = ViewDependentCurvature(q1, None, None, T, np.ones(n), None, None)  # type: ignore[arg-type]
+    ls = ApparentRidgeSolver(m)._extract(e, vc, 0.5, -1, False, True, {})
+    ref = zero_crossings_unsigned(m, e, T, strength=q1, label="apparent_ridge")
+    ref = ref.subset(
+        (ref.strength.max(axis=1) > 0.5) & _maximum_test(m.V, m.face_normals, ref, e[:, None] * T)
+    )
+    assert len(ls) == len(ref) == 8  # the 8 edges of the line x = 0, once each (not once per face)
+    assert ((ls.bary > 0).sum(axis=2) == 1).all()
+    _same(ls, ref)
+
+
 def test_extraction_and_chaining_match_the_numpy_reference(bumpy_torus):
     fast = _field_sets(bumpy_torus)
     with reference():
