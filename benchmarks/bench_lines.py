@@ -162,8 +162,8 @@ def reference(on=True):
 def kernel(mesh):
     cold(mesh)
     geo = DiffGeo(mesh)
-    # principal first: the normal correction computes the corner angles once (the Mesh no longer keeps them)
-    # and the Voronoi areas from them; asking for the areas first would compute the angles twice
+    # the normal correction computes the corner angles (its weights) face by face, the Mesh no longer keeps
+    # them; the Voronoi areas take their cotangents from the edge vectors
     _ = geo.principal, geo.vertex_areas, geo.derivative_tensor
     return geo
 
