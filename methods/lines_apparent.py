@@ -167,12 +167,11 @@ def _kern_view_curvature(II, U, W, N, P, view, camera, perspective, min_c, q1, q
         cth[i] = c
 
 
-def _kern_view_curvature_lean(II, U, W, N, P, view, camera, perspective, min_c, q0, q1, T, cth, phi, Tn):
-    """``q1``, the tangent ``P⁻¹ t1`` and ``cos θ`` of :func:`_kern_view_curvature` (the same operations), without
-    the outputs that the extraction of :meth:`ApparentRidgeSolver.lines` does not read; and for the gradient
-    route of ``e`` the field ``φ = 1/(q1 + q0)`` and the unit tangents ``T / max(|T|, 1)`` (``|T|`` summed
-    ``(x² + y²) + z²``, as ``np.linalg.norm``), the numbers of the NumPy steps in
-    :meth:`ApparentRidgeSolver.fields`."""
+def _kern_view_q1(II, U, W, N, P, view, camera, perspective, min_c, q0, q1, cth, phi, S):
+    """``q1`` and ``cos θ`` of :func:`_kern_view_curvature` (the same operations) and ``φ = 1/(q1 + q0)`` of
+    the gradient route of ``e`` (:meth:`ApparentRidgeSolver.fields`); in ``S`` (n, 7) the numbers
+    :func:`_kern_view_tangent` continues from: ``λ`` (``q1²``), ``QᵀQ = [[m1, m12], [m12, m2]]``, the
+    projected view vector ``(w_x, w_y)`` in the tangent frame and ``β``."""
     for i in range(II.shape[0]):
         if perspective:
             dx, dy, dz = camera[0] - P[i, 0], camera[1] - P[i, 1], camera[2] - P[i, 2]
@@ -202,6 +201,40 @@ def _kern_view_curvature_lean(II, U, W, N, P, view, camera, perspective, min_c, 
         lam = 0.5 * (m1 + m2) + math.hypot(0.5 * (m1 - m2), m12)
         s1 = math.sqrt(max(lam, 0.0))
         q1[i] = s1
+        cth[i] = c
+        phi[i] = 1.0 / (s1 + q0)
+        S[i, 0], S[i, 1], S[i, 2], S[i, 3] = lam, m1, m12, m2
+        S[i, 4], S[i, 5], S[i, 6] = wx, wy, beta
+
+
+def _kern_hot(F, q1, thr, skip, c, cull, hot):
+    """``hot``: the vertices of the faces that pass the candidate test's first conditions in
+    :func:`_kern_extract` (no skipped vertex, some ``q1 > thr``, front facing if ``cull``), the only vertices
+    whose ``e`` and tangent the extraction reads."""
+    for i in range(hot.shape[0]):
+        hot[i] = False
+    for f in range(F.shape[0]):
+        a, b, d = F[f, 0], F[f, 1], F[f, 2]
+        if skip[a] or skip[b] or skip[d] or not (q1[a] > thr or q1[b] > thr or q1[d] > thr):
+            continue
+        if cull and not (c[a] > 0.0 or c[b] > 0.0 or c[d] > 0.0):
+            continue
+        hot[a] = True
+        hot[b] = True
+        hot[d] = True
+
+
+def _kern_view_tangent(U, W, S, hot, T, Tn):
+    """The tangent ``P⁻¹ t1`` of :func:`_kern_view_curvature` (the same operations, continued from
+    :func:`_kern_view_q1`'s ``S``) and the unit tangents ``T / max(|T|, 1)`` of the gradient route (``|T|``
+    summed ``(x² + y²) + z²``, as ``np.linalg.norm``) at the ``hot`` vertices; zero elsewhere."""
+    for i in range(S.shape[0]):
+        if not hot[i]:
+            T[i, 0], T[i, 1], T[i, 2] = 0.0, 0.0, 0.0
+            Tn[i, 0], Tn[i, 1], Tn[i, 2] = 0.0, 0.0, 0.0
+            continue
+        lam, m1, m12, m2 = S[i, 0], S[i, 1], S[i, 2], S[i, 3]
+        wx, wy, beta = S[i, 4], S[i, 5], S[i, 6]
         # eigenvector of QᵀQ for lam: the better conditioned of (lam − m2, m12) and (m12, lam − m1)
         ax, ay = lam - m2, m12
         bx, by = m12, lam - m1
@@ -218,8 +251,6 @@ def _kern_view_curvature_lean(II, U, W, N, P, view, camera, perspective, min_c, 
         Tx, Ty = tx + beta * tw * wx, ty + beta * tw * wy  # P⁻¹ t in the tangent frame
         T0, T1, T2 = Tx * U[i, 0] + Ty * W[i, 0], Tx * U[i, 1] + Ty * W[i, 1], Tx * U[i, 2] + Ty * W[i, 2]
         T[i, 0], T[i, 1], T[i, 2] = T0, T1, T2
-        cth[i] = c
-        phi[i] = 1.0 / (s1 + q0)
         tn = max(math.sqrt((T0 * T0 + T1 * T1) + T2 * T2), 1.0)
         Tn[i, 0], Tn[i, 1], Tn[i, 2] = T0 / tn, T1 / tn, T2 / tn
 
@@ -281,16 +312,17 @@ def _kern_gradient_tables(V, F, Nf, Nv):
     return out
 
 
-def _kern_e_tables(F, Nf, Af, tab, Wc, phi, Tn, out):
-    """The field ``e`` of :func:`apparent_ridge_fields` by the gradient route: :func:`_kern_gradient_derivative`
-    of ``φ`` along the unit tangents ``Tn`` (from :func:`_kern_view_curvature_lean`) with its view-independent
-    factors read from :func:`_kern_gradient_tables` (the same operations, so the same numbers), then ``e =
-    −G`` with an exact zero replaced by ``1e-150`` (as :meth:`ApparentRidgeSolver.lines` does)."""
+def _kern_e_tables(F, Nf, Af, tab, Wc, phi, Tn, hot, out):
+    """The field ``e`` of :func:`apparent_ridge_fields` by the gradient route at the ``hot`` vertices
+    (:func:`_kern_hot`): :func:`_kern_gradient_derivative` of ``φ`` along the unit tangents ``Tn`` (from
+    :func:`_kern_view_tangent`) with its view-independent factors read from :func:`_kern_gradient_tables` (the
+    same operations, so the same numbers), then ``e = −G`` with an exact zero replaced by ``1e-150`` (as
+    :meth:`ApparentRidgeSolver.lines` does); ``1e-150`` at the other vertices."""
     for i in range(out.shape[0]):
         out[i] = 0.0
     for f in range(F.shape[0]):
         twoA = 2.0 * Af[f]
-        if not twoA > 1e-300:
+        if not twoA > 1e-300 or not (hot[F[f, 0]] or hot[F[f, 1]] or hot[F[f, 2]]):
             continue
         gx, gy, gz = 0.0, 0.0, 0.0
         for k in range(3):
@@ -300,6 +332,8 @@ def _kern_e_tables(F, Nf, Af, tab, Wc, phi, Tn, out):
             gz += s * tab[f, k, 2]
         for k in range(3):
             i = F[f, k]
+            if not hot[i]:
+                continue
             c, wx, wy, wz = tab[f, k, 3], tab[f, k, 4], tab[f, k, 5], tab[f, k, 6]
             if 1.0 + c > 1e-12:
                 sc = (wx * gx + wy * gy + wz * gz) / (1.0 + c)
@@ -688,6 +722,7 @@ class ApparentRidgeSolver:
         self._boundary: dict[int, np.ndarray] = {}
         self._scales: dict[str, float] = {}
         self._tables: np.ndarray | None = None
+        self._scratch: np.ndarray | None = None
 
     @classmethod
     def of(cls, mesh: Mesh) -> ApparentRidgeSolver:
@@ -727,18 +762,28 @@ class ApparentRidgeSolver:
         )
         return ViewDependentCurvature(*out, Vv)  # type: ignore[call-arg]  # out: the first six fields
 
-    def _lean_curvature(self, v, eye):
-        """The ``q1``, ``tangent`` and ``ndotv`` of :meth:`curvature` (the same numbers, by
-        :func:`_kern_view_curvature_lean`; the other fields are None), with ``φ = 1/(q1 + q0)`` and the unit
-        tangents of the gradient route."""
+    def _lean_curvature(self, v, eye, thr, rings, cull):
+        """The ``q1``, ``tangent`` and ``ndotv`` of :meth:`curvature` (the same numbers; the other fields are
+        None), with ``φ = 1/(q1 + q0)`` and the unit tangents of the gradient route, for the extraction with
+        the strength threshold ``thr``: the tangents are computed at the vertices of the faces it can use (the
+        ``hot`` mask, :func:`_kern_hot`) and are zero elsewhere."""
         geo, n = self.geo, self.mesh.n_vertices
         u, w = geo.frames
-        q1, T, cth, phi, Tn = np.empty(n), np.empty((n, 3)), np.empty(n), np.empty(n), np.empty((n, 3))
-        _jit(_kern_view_curvature_lean)(
+        if self._scratch is None:
+            self._scratch = np.empty((n, 7))
+        q1, cth, phi = np.empty(n), np.empty(n), np.empty(n)
+        _jit(_kern_view_q1)(
             geo.curvature_tensor, u, w, geo.normals, self.mesh.V, np.zeros(3) if v is None else v,
-            np.zeros(3) if eye is None else eye, eye is not None, MIN_NDOTV, self.q0, q1, T, cth, phi, Tn,
+            np.zeros(3) if eye is None else eye, eye is not None, MIN_NDOTV, self.q0, q1, cth, phi,
+            self._scratch,
         )  # fmt: skip
-        return ViewDependentCurvature(q1, None, None, T, cth, None, None), phi, Tn
+        if not np.all(np.isfinite(q1)):
+            raise ValueError("values, directions: contain NaN or inf")
+        hot = np.empty(n, dtype=bool)
+        _jit(_kern_hot)(self.mesh.F, q1, thr, self._near_boundary(rings), cth, bool(cull), hot)
+        T, Tn = np.empty((n, 3)), np.empty((n, 3))
+        _jit(_kern_view_tangent)(u, w, self._scratch, hot, T, Tn)
+        return ViewDependentCurvature(q1, None, None, T, cth, None, None), phi, Tn, hot
 
     def _gradient_tables(self):
         """:func:`_kern_gradient_tables` of the mesh, computed on the first view (168 bytes a face)."""
@@ -838,12 +883,13 @@ class ApparentRidgeSolver:
         if not (isinstance(scale, str) or (isinstance(scale, numbers.Real) and not isinstance(scale, bool))):
             raise TypeError(f"scale: expected a string or a positive number, got {type(scale).__name__}")
         L = self._length_scale(scale)
+        T = thr / L
         if DiffGeo._kernels and derivative == "gradient":  # only q1, P⁻¹ t1, n·v and e are needed
-            vc, phi, Tn = self._lean_curvature(v, eye)
+            vc, phi, Tn, hot = self._lean_curvature(v, eye, T, rings, cull_backfaces)
             e_fast = np.empty(mesh.n_vertices)
             _jit(_kern_e_tables)(
                 mesh.F, mesh.face_normals, mesh.face_areas, self._gradient_tables(), self.geo.corner_weights,
-                phi, Tn, e_fast,
+                phi, Tn, hot, e_fast,
             )  # fmt: skip
         else:
             e_fast = None
@@ -861,7 +907,6 @@ class ApparentRidgeSolver:
             "boundary_rings": rings,
         }
         meta = {"method": "apparent_ridges", "params": params, "length_scale": L}
-        T = thr / L
         # an exact zero (a vertex on a symmetry line of the mesh) counts as positive along the stored
         # direction, so that the line passes through the vertex instead of breaking there
         e = e_fast if e_fast is not None else np.where(fld.e == 0.0, 1e-150, fld.e)
