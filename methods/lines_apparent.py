@@ -207,18 +207,20 @@ def _kern_view_q1(II, U, W, N, P, view, camera, perspective, min_c, q0, q1, cth,
         S[i, 4], S[i, 5], S[i, 6] = wx, wy, beta
 
 
-def _kern_hot(F, q1, thr, skip, c, cull, hot):
-    """``hot``: the vertices of the faces that pass the candidate test's first conditions in
-    :func:`_kern_extract` (no skipped vertex, some ``q1 > thr``, front facing if ``cull``), the only vertices
+def _kern_hot(F, q1, thr, skip, c, cull, hot, fok):
+    """``fok``: the faces that pass the candidate test's first conditions in :func:`_kern_extract` (no
+    skipped vertex, some ``q1 > thr``, front facing if ``cull``); ``hot``: their vertices, the only vertices
     whose ``e`` and tangent the extraction reads."""
     for i in range(hot.shape[0]):
         hot[i] = False
     for f in range(F.shape[0]):
+        fok[f] = False
         a, b, d = F[f, 0], F[f, 1], F[f, 2]
         if skip[a] or skip[b] or skip[d] or not (q1[a] > thr or q1[b] > thr or q1[d] > thr):
             continue
         if cull and not (c[a] > 0.0 or c[b] > 0.0 or c[d] > 0.0):
             continue
+        fok[f] = True
         hot[a] = True
         hot[b] = True
         hot[d] = True
@@ -422,7 +424,7 @@ def _kern_candidates(F, e, T, q1, thr, skip, c, cull, out):
         out[f] = cross
 
 
-def _kern_extract(V, F, Nf, e, Tg, q1, thr, skip, c, cull, max_test):
+def _kern_extract(V, F, Nf, e, Tg, q1, thr, skip, c, cull, max_test, fok):
     """The extraction of :meth:`ApparentRidgeSolver.lines` in one pass over the faces: the candidate test of
     :func:`_kern_candidates`, the crossings and segments of ``zero_crossings_unsigned`` (its compiled kernels'
     formulas), degenerate segments dropped, end point positions and strengths, the strength filter and
@@ -432,17 +434,24 @@ def _kern_extract(V, F, Nf, e, Tg, q1, thr, skip, c, cull, max_test):
     and strength (s, 2), and for every segment with both end points on mesh vertices (kept or not, in the
     same order) its output row (−1 if not kept) and its two vertices (smaller id first): the caller keeps one
     copy of a segment along a mesh edge, the first (``lines._dedupe_edge_segments``).
+
+    ``fok``: the faces that pass the first conditions of the candidate test, from :func:`_kern_hot`, or an
+    empty array to test them here.
     """
     m = F.shape[0]
+    given = fok.shape[0] == m
     cand = np.empty(m, dtype=np.int64)
     cmask = np.empty(m, dtype=np.int64)
     nc = 0
     total = 0  # segments before the degenerate ones: one per face with two crossings, three with three
     for f in range(m):
         a, b, d = F[f, 0], F[f, 1], F[f, 2]
-        if skip[a] or skip[b] or skip[d] or not (q1[a] > thr or q1[b] > thr or q1[d] > thr):
+        if given:
+            if not fok[f]:
+                continue
+        elif skip[a] or skip[b] or skip[d] or not (q1[a] > thr or q1[b] > thr or q1[d] > thr):
             continue
-        if cull and not (c[a] > 0.0 or c[b] > 0.0 or c[d] > 0.0):
+        elif cull and not (c[a] > 0.0 or c[b] > 0.0 or c[d] > 0.0):
             continue
         # per edge j = (F[f, j], F[f, j + 1]): the products of T·T and e e, summed in the two orders of the
         # candidate test, (p0 + p1) + p2, and of the crossings of zero_crossings_unsigned, (p0 + p2) + p1
@@ -694,8 +703,9 @@ class ApparentRidgeSolver:
     mesh), the Voronoi corner weights, the reference curvature ``q0`` of :func:`apparent_ridge_fields`,
     boundary masks, length scales and, on the first view, the view-independent factors of the gradient of
     ``φ`` per face corner (edge normals and the rotations to the vertex tangent planes, 168 bytes a face) --
-    are computed once; each view then costs one compiled pass over the vertices and two over the faces, the
-    second of which extracts the segments on the faces that can hold one (about 0.1 s for 10⁶ faces).
+    are computed once. Each view then costs compiled passes over the vertices (``q1``, ``φ``) and the faces
+    (which faces can hold a segment), the tangents ``P⁻¹ t1`` and ``e`` at the vertices of those faces only,
+    and one pass over the faces that extracts the segments (about 0.1 s for 10⁶ faces).
     :func:`apparent_ridges`, :func:`apparent_ridge_fields` and :func:`view_dependent_curvature` use the
     solver cached on the mesh (:meth:`of`).
 
@@ -779,11 +789,11 @@ class ApparentRidgeSolver:
         )  # fmt: skip
         if not np.all(np.isfinite(q1)):
             raise ValueError("values, directions: contain NaN or inf")
-        hot = np.empty(n, dtype=bool)
-        _jit(_kern_hot)(self.mesh.F, q1, thr, self._near_boundary(rings), cth, bool(cull), hot)
+        hot, fok = np.empty(n, dtype=bool), np.empty(self.mesh.n_faces, dtype=bool)
+        _jit(_kern_hot)(self.mesh.F, q1, thr, self._near_boundary(rings), cth, bool(cull), hot, fok)
         T, Tn = np.empty((n, 3)), np.empty((n, 3))
         _jit(_kern_view_tangent)(u, w, self._scratch, hot, T, Tn)
-        return ViewDependentCurvature(q1, None, None, T, cth, None, None), phi, Tn, hot
+        return ViewDependentCurvature(q1, None, None, T, cth, None, None), phi, Tn, hot, fok
 
     def _gradient_tables(self):
         """:func:`_kern_gradient_tables` of the mesh, computed on the first view (168 bytes a face)."""
@@ -832,7 +842,7 @@ class ApparentRidgeSolver:
             self._scales[key] = length_scale(self.mesh, scale)
         return self._scales[key]
 
-    def _extract(self, e, vc, T, rings, cull, maximum_test, meta):
+    def _extract(self, e, vc, T, rings, cull, maximum_test, meta, fok=None):
         """The segments of :meth:`lines` before the integral filter, by :func:`_kern_extract` (the numpy and
         per-step route in :meth:`lines` is the reference): the same segments, end points and order."""
         mesh = self.mesh
@@ -840,7 +850,7 @@ class ApparentRidgeSolver:
             raise ValueError("values, directions: contain NaN or inf")
         faces, verts, bary, pos, strength, al_row, al_v = _jit(_kern_extract)(
             mesh.V, mesh.F, mesh.face_normals, e, vc.tangent, vc.q1, T, self._near_boundary(rings), vc.ndotv,
-            bool(cull), bool(maximum_test),
+            bool(cull), bool(maximum_test), np.zeros(0, dtype=bool) if fok is None else fok,
         )  # fmt: skip
         if al_row.size:  # one copy of a segment along a mesh edge, the first (lines._dedupe_edge_segments)
             _, first = np.unique(al_v, axis=0, return_index=True)
@@ -885,14 +895,14 @@ class ApparentRidgeSolver:
         L = self._length_scale(scale)
         T = thr / L
         if DiffGeo._kernels and derivative == "gradient":  # only q1, P⁻¹ t1, n·v and e are needed
-            vc, phi, Tn, hot = self._lean_curvature(v, eye, T, rings, cull_backfaces)
+            vc, phi, Tn, hot, fok = self._lean_curvature(v, eye, T, rings, cull_backfaces)
             e_fast = np.empty(mesh.n_vertices)
             _jit(_kern_e_tables)(
                 mesh.F, mesh.face_normals, mesh.face_areas, self._gradient_tables(), self.geo.corner_weights,
                 phi, Tn, hot, e_fast,
             )  # fmt: skip
         else:
-            e_fast = None
+            e_fast, fok = None, None
             fld = self.fields(view=view, camera=camera, derivative=derivative)
             vc = fld.curvature
         params = {
@@ -911,7 +921,7 @@ class ApparentRidgeSolver:
         # direction, so that the line passes through the vertex instead of breaking there
         e = e_fast if e_fast is not None else np.where(fld.e == 0.0, 1e-150, fld.e)
         if DiffGeo._kernels:
-            ls = self._extract(e, vc, T, rings, cull_backfaces, maximum_test, meta)
+            ls = self._extract(e, vc, T, rings, cull_backfaces, maximum_test, meta, fok)
             if tint > 0 and len(ls):
                 ls = ls.filter_integral(tint)
             return ls if len(ls) else LineSet.empty(mesh, (_LABEL,), meta=meta)
