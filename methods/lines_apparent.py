@@ -48,6 +48,10 @@ _LABEL = "apparent_ridge"
 #: (it grows like ``1/|n·v|``; at the clamp it is 10⁶ times the largest principal curvature).
 MIN_NDOTV = 1e-6
 
+# meshes up to this many faces keep the per-corner factors of the gradient of φ (168 bytes a face) between
+# views; larger ones compute them in each view (the same numbers)
+_TABLE_MAX_FACES = 1 << 20
+
 
 class ViewDependentCurvature(NamedTuple):
     """Per-vertex view-dependent curvature of :func:`view_dependent_curvature` (n = number of vertices).
@@ -344,6 +348,45 @@ def _kern_e_tables(F, Nf, Af, tab, Wc, phi, Tn, hot, out):
                 rz = gz * c + (wx * gy - wy * gx) + wz * sc
             else:
                 Nx, Ny, Nz = Nf[f, 0], Nf[f, 1], Nf[f, 2]
+                d = gx * Nx + gy * Ny + gz * Nz
+                rx, ry, rz = gx - 2.0 * d * Nx, gy - 2.0 * d * Ny, gz - 2.0 * d * Nz
+            out[i] += Wc[f, k] * (rx * Tn[i, 0] + ry * Tn[i, 1] + rz * Tn[i, 2])
+    for i in range(out.shape[0]):
+        g = -out[i]
+        out[i] = 1e-150 if g == 0.0 else g
+
+
+def _kern_e_inline(V, F, Nf, Af, Nv, Wc, phi, Tn, hot, out):
+    """:func:`_kern_e_tables` with the factors of :func:`_kern_gradient_tables` computed face by face (the same
+    operations, so the same numbers; for meshes too large to keep the tables)."""
+    for i in range(out.shape[0]):
+        out[i] = 0.0
+    for f in range(F.shape[0]):
+        twoA = 2.0 * Af[f]
+        if not twoA > 1e-300 or not (hot[F[f, 0]] or hot[F[f, 1]] or hot[F[f, 2]]):
+            continue
+        Nx, Ny, Nz = Nf[f, 0], Nf[f, 1], Nf[f, 2]
+        gx, gy, gz = 0.0, 0.0, 0.0
+        for k in range(3):
+            a, b = F[f, (k + 1) % 3], F[f, (k + 2) % 3]
+            ex, ey, ez = V[b, 0] - V[a, 0], V[b, 1] - V[a, 1], V[b, 2] - V[a, 2]
+            s = phi[F[f, k]] / twoA
+            gx += s * (Ny * ez - Nz * ey)
+            gy += s * (Nz * ex - Nx * ez)
+            gz += s * (Nx * ey - Ny * ex)
+        for k in range(3):
+            i = F[f, k]
+            if not hot[i]:
+                continue
+            nx, ny, nz = Nv[i, 0], Nv[i, 1], Nv[i, 2]
+            c = Nx * nx + Ny * ny + Nz * nz
+            wx, wy, wz = Ny * nz - Nz * ny, Nz * nx - Nx * nz, Nx * ny - Ny * nx
+            if 1.0 + c > 1e-12:
+                sc = (wx * gx + wy * gy + wz * gz) / (1.0 + c)
+                rx = gx * c + (wy * gz - wz * gy) + wx * sc
+                ry = gy * c + (wz * gx - wx * gz) + wy * sc
+                rz = gz * c + (wx * gy - wy * gx) + wz * sc
+            else:
                 d = gx * Nx + gy * Ny + gz * Nz
                 rx, ry, rz = gx - 2.0 * d * Nx, gy - 2.0 * d * Ny, gz - 2.0 * d * Nz
             out[i] += Wc[f, k] * (rx * Tn[i, 0] + ry * Tn[i, 1] + rz * Tn[i, 2])
@@ -702,7 +745,8 @@ class ApparentRidgeSolver:
     The view-independent data -- the curvature tensors of :class:`~meshlines.diffgeo.DiffGeo` (cached on the
     mesh), the Voronoi corner weights, the reference curvature ``q0`` of :func:`apparent_ridge_fields`,
     boundary masks, length scales and, on the first view, the view-independent factors of the gradient of
-    ``φ`` per face corner (edge normals and the rotations to the vertex tangent planes, 168 bytes a face) --
+    ``φ`` per face corner (edge normals and the rotations to the vertex tangent planes, 168 bytes a face, up
+    to 2²⁰ faces) --
     are computed once. Each view then costs compiled passes over the vertices (``q1``, ``φ``) and the faces
     (which faces can hold a segment), the tangents ``P⁻¹ t1`` and ``e`` at the vertices of those faces only,
     and one pass over the faces that extracts the segments (about 0.1 s for 10⁶ faces).
@@ -897,10 +941,16 @@ class ApparentRidgeSolver:
         if DiffGeo._kernels and derivative == "gradient":  # only q1, P⁻¹ t1, n·v and e are needed
             vc, phi, Tn, hot, fok = self._lean_curvature(v, eye, T, rings, cull_backfaces)
             e_fast = np.empty(mesh.n_vertices)
-            _jit(_kern_e_tables)(
-                mesh.F, mesh.face_normals, mesh.face_areas, self._gradient_tables(), self.geo.corner_weights,
-                phi, Tn, hot, e_fast,
-            )  # fmt: skip
+            if mesh.n_faces <= _TABLE_MAX_FACES:
+                _jit(_kern_e_tables)(
+                    mesh.F, mesh.face_normals, mesh.face_areas, self._gradient_tables(), self.geo.corner_weights,
+                    phi, Tn, hot, e_fast,
+                )  # fmt: skip
+            else:
+                _jit(_kern_e_inline)(
+                    mesh.V, mesh.F, mesh.face_normals, mesh.face_areas, self.geo.normals, self.geo.corner_weights,
+                    phi, Tn, hot, e_fast,
+                )  # fmt: skip
         else:
             e_fast, fok = None, None
             fld = self.fields(view=view, camera=camera, derivative=derivative)

@@ -89,6 +89,20 @@ def test_apparent_ridges_along_mesh_edges_match_the_numpy_reference(shape, view)
         np.testing.assert_allclose(fast.strength, ref.strength, rtol=1e-15, atol=0.0)
 
 
+def test_apparent_ridges_without_the_per_mesh_tables_are_the_same(bumpy_torus, monkeypatch):
+    """Large meshes compute the gradient factors of φ in each view instead of keeping them: the same lines."""
+    import meshlines.methods.lines_apparent as la
+
+    cam = (6.0, 2.0, 5.0)
+    with_tables = apparent_ridges(_fresh(bumpy_torus), camera=cam, preset="rtsc")
+    monkeypatch.setattr(la, "_TABLE_MAX_FACES", 0)
+    m = _fresh(bumpy_torus)
+    inline = apparent_ridges(m, camera=cam, preset="rtsc")
+    assert la.ApparentRidgeSolver.of(m)._tables is None
+    assert len(inline) > 100
+    _same(with_tables, inline)
+
+
 def test_apparent_ridge_extraction_keeps_one_copy_of_a_segment_along_an_edge():
     """A field that vanishes on a line of vertices puts a segment along each mesh edge of the line in both
     faces of the edge; the compiled extraction keeps one of the two, as the reference steps do
