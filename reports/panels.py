@@ -401,7 +401,8 @@ def compose_grid(
         left=label_w / width,
         right=1.0 - 0.1 / width,
         top=1.0 - top_h / height,
-        bottom=(cap_h + 0.05) / height,
+        # the notes under the last row sit below the grid: keep them clear of the caption
+        bottom=(cap_h + note_h + 0.05) / height,
         wspace=0.03,
         hspace=(note_h + title_h + 0.03) / (cell_w * aspect),
     )
