@@ -266,6 +266,131 @@ def chain_ids(nodes, n_nodes):
 
 
 @njit(**_JIT)
+def end_keys(verts, bary, bary_bits, faces, types, n, n_types):
+    """(k, 2, 4) int64 identity of each end point for the hash chaining: ``(code, 0, 0, 0)`` with the code of
+    :func:`node_codes` for a vertex or an edge point, ``(−1 − face, bits(b0), bits(b1), type)`` for a point
+    inside the face (``bary_bits`` is ``bary`` viewed as int64). Equal rows iff ``node_keys`` are equal."""
+    k = verts.shape[0]
+    out = np.zeros((k, 2, 4), dtype=np.int64)
+    for s in range(k):
+        for e in range(2):
+            cnt = 0
+            lo = -1
+            hi = -1
+            for c in range(3):
+                if bary[s, e, c] > 0:
+                    cnt += 1
+                    v = verts[s, c]
+                    if lo < 0 or v < lo:
+                        lo = v
+                    if v > hi:
+                        hi = v
+            if cnt == 3:
+                out[s, e, 0] = -1 - faces[s]
+                out[s, e, 1] = bary_bits[s, e, 0]
+                out[s, e, 2] = bary_bits[s, e, 1]
+                out[s, e, 3] = types[s]
+            elif cnt == 2:
+                out[s, e, 0] = ((n + lo) * n + hi) * n_types + types[s]
+            else:
+                out[s, e, 0] = (lo * n) * n_types + types[s]
+    return out
+
+
+@njit(**_JIT)
+def _same_key(keys, slot_s, slot_e, s, e):
+    for j in range(4):
+        if keys[slot_s, slot_e, j] != keys[s, e, j]:
+            return False
+    return True
+
+
+@njit(**_JIT)
+def chain_ids_from_keys(keys):
+    """``chain_ids`` of ``LineSet._chain`` straight from the end-point identities (k, 2, 4) of
+    :func:`end_keys`, with a hash table instead of the dense ranks: segments meeting at an end point shared
+    by exactly two ends of segments that are not self-loops are joined; components are numbered in the
+    order of their first segment. The same ids and count as the ranked route, without its sorts."""
+    k = keys.shape[0]
+    size = 16
+    while size < 4 * k:
+        size *= 2
+    mask = size - 1
+    owner = np.full(size, -1, dtype=np.int64)  # the first end (2 s + e) seen with this identity
+    deg = np.zeros(size, dtype=np.int32)
+    first = np.empty(size, dtype=np.int64)
+    second = np.empty(size, dtype=np.int64)
+    used = np.empty(2 * k, dtype=np.int64)
+    n_used = 0
+    for s in range(k):
+        if _same_key(keys, s, 0, s, 1):
+            continue  # a self-loop: both its ends are split off
+        for e in range(2):
+            h = np.int64(0x27D4EB2F165667C5)
+            for j in range(4):
+                h = (h ^ keys[s, e, j]) * 0x5851F42D4C957F2D  # wraps: a multiplicative hash
+            h = (h ^ (h >> 29)) & mask
+            while owner[h] != -1 and not _same_key(keys, owner[h] // 2, owner[h] % 2, s, e):
+                h = (h + 1) & mask
+            if owner[h] == -1:
+                owner[h] = 2 * s + e
+                used[n_used] = h
+                n_used += 1
+            if deg[h] == 0:
+                first[h] = s
+            elif deg[h] == 1:
+                second[h] = s
+            deg[h] += 1
+    parent = np.arange(k)
+    for u in range(n_used):
+        h = used[u]
+        if deg[h] != 2:
+            continue
+        a, b = first[h], second[h]
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        if a != b:
+            if a < b:
+                parent[b] = a
+            else:
+                parent[a] = b
+    label = np.full(k, -1, dtype=np.int64)
+    ids = np.empty(k, dtype=np.int64)
+    count = 0
+    for s in range(k):
+        a = s
+        while parent[a] != a:
+            a = parent[a]
+        if label[a] < 0:
+            label[a] = count
+            count += 1
+        ids[s] = label[a]
+    return ids, count
+
+
+@njit(**_JIT)
+def integral_keep(ids, count, positions, strength, threshold):
+    """``LineSet.filter_integral``'s mask in one pass: the line integrals Σ |P_a − P_b|·0.5·(σ_a + σ_b) per
+    polyline, summed in segment order as ``np.bincount`` sums them, and ``integral[ids] >= threshold``."""
+    k = ids.shape[0]
+    acc = np.zeros(count)
+    for s in range(k):
+        dx = positions[s, 1, 0] - positions[s, 0, 0]
+        dy = positions[s, 1, 1] - positions[s, 0, 1]
+        dz = positions[s, 1, 2] - positions[s, 0, 2]
+        length = math.sqrt(dx * dx + dy * dy + dz * dz)
+        acc[ids[s]] += length * 0.5 * (strength[s, 0] + strength[s, 1])
+    keep = np.empty(k, dtype=np.bool_)
+    for s in range(k):
+        keep[s] = acc[ids[s]] >= threshold
+    return keep
+
+
+@njit(**_JIT)
 def segment_checks(bary, positions, strength):
     """The ``LineSet`` constructor's checks in one pass: whether ``bary``, ``positions``, ``strength`` are all
     finite, the smallest barycentric coordinate and the largest ``|Σ bary − 1|`` (summed as numpy's

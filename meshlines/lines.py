@@ -470,6 +470,7 @@ class LineSet:
         self.n_faces = int(n_faces)
         self.meta = dict(meta or {})
         self._chains = None
+        self._ids_only = None
 
     # ----------------------------------------------------------------------------------------------------
     @classmethod
@@ -596,6 +597,7 @@ class LineSet:
         ls.n_faces = int(n_faces)
         ls.meta = dict(meta or {})
         ls._chains = None
+        ls._ids_only = None
         return ls
 
     def subset(self, keep: Any) -> LineSet:
@@ -783,18 +785,38 @@ class LineSet:
         self._chains = (ids, int(first.size), nodes)
         return self._chains
 
+    def _ids(self):
+        """``(ids, count)`` of :meth:`_chain` without its node numbering, by one compiled pass over a hash
+        table of the end points' identities (the same ids; the filters need only these, :meth:`polylines`
+        the numbered nodes)."""
+        if self._chains is not None:
+            return self._chains[0], self._chains[1]
+        if self._ids_only is not None:
+            return self._ids_only
+        K = _compiled() if len(self) else None
+        nt = max(len(self.type_names), 1)
+        if K is not None and 2 * float(self.n_vertices) ** 2 * nt < 2.0**62:
+            bary = _kernel_arg(self.bary)
+            keys = K.end_keys(_kernel_arg(self.verts), bary, bary.view(np.int64), _kernel_arg(self.faces),
+                              _kernel_arg(self.types), self.n_vertices, nt)  # fmt: skip
+            ids, count = K.chain_ids_from_keys(keys)
+            self._ids_only = (ids, int(count))
+            return self._ids_only
+        ids, count, _ = self._chain()
+        return ids, count
+
     @property
     def polyline_ids(self) -> np.ndarray:
         """(k,) index of the polyline each segment belongs to (0 .. n_polylines − 1)."""
-        return self._chain()[0]
+        return self._ids()[0]
 
     @property
     def n_polylines(self) -> int:
-        return self._chain()[1]
+        return self._ids()[1]
 
     def line_integrals(self) -> np.ndarray:
         """(n_polylines,) ``S = Σ |P_a − P_b| (σ_a + σ_b)/2`` per polyline (docs/feature-lines.md §3.6)."""
-        ids, n, _ = self._chain()
+        ids, n = self._ids()
         w = self.segment_lengths * 0.5 * self.strength.sum(axis=1)
         return np.bincount(ids, weights=w, minlength=n)
 
@@ -805,7 +827,12 @@ class LineSet:
             raise ValueError(f"threshold: must be finite, got {threshold!r}")
         if not len(self):
             return self
-        keep = self.line_integrals()[self.polyline_ids] >= t
+        ids, n = self._ids()
+        K = _compiled()
+        if K is not None:
+            keep = K.integral_keep(ids, n, _kernel_arg(self.positions), _kernel_arg(self.strength), t)
+        else:
+            keep = self.line_integrals()[ids] >= t
         return self.subset(keep)
 
     def filter_strength(self, threshold: float) -> LineSet:

@@ -329,3 +329,99 @@ def test_contour_strength_at_the_crossed_faces_equals_the_full_field(bumpy_torus
     ref = np.einsum("kpc,kc->kp", ls.bary, full[ls.verts])
     np.testing.assert_allclose(ls.strength, ref, rtol=1e-15, atol=0.0)
     assert len(ls) > 50
+
+
+def _components_by_nodes(codes):
+    """Slow reference of LineSet._chain's ids: split ends at nodes of degree != 2 and self-loops, then label
+    the connected components of the node graph in the order of their first segment."""
+    k = len(codes)
+    loop = codes[:, 0] == codes[:, 1]
+    deg = {}
+    for s in range(k):
+        if not loop[s]:
+            for c in codes[s]:
+                deg[int(c)] = deg.get(int(c), 0) + 1
+    parent = {}
+
+    def find(x):
+        while parent.setdefault(x, x) != x:
+            x = parent[x]
+        return x
+
+    nodes = []
+    for s in range(k):
+        ends = []
+        for e in range(2):
+            c = int(codes[s, e])
+            ends.append(("split", s, e) if loop[s] or deg.get(c, 0) != 2 else ("node", c))
+        nodes.append(ends)
+        a, b = find(ends[0]), find(ends[1])
+        if a != b:
+            parent[b] = a
+    label, ids = {}, []
+    for s in range(k):
+        r = find(nodes[s][0])
+        ids.append(label.setdefault(r, len(label)))
+    return np.array(ids), len(label)
+
+
+def test_hash_chaining_equals_the_ranked_chaining():
+    from meshlines import _kernels_lines as K
+
+    rng = np.random.default_rng(3)
+    for trial in range(200):
+        k = int(rng.integers(1, 60))
+        n_codes = int(rng.integers(1, 2 * k + 2))
+        codes = rng.integers(0, n_codes, size=(k, 2)) * 7919 + int(rng.integers(0, 2**40))  # sparse, large
+        if trial % 3 == 0:  # chains: consecutive segments share an end, with a few self-loops
+            c = np.cumsum(rng.integers(0, 3, size=k + 1)) * 104729
+            codes = np.c_[c[:-1], c[1:]]
+        keys = np.zeros((k, 2, 4), dtype=np.int64)
+        keys[..., 0] = codes
+        if trial % 4 == 1:  # identities that differ only in a later column (points inside faces)
+            keys[..., 0] = codes % 3
+            keys[..., 2] = codes
+        ids, count = K.chain_ids_from_keys(keys)
+        ref_ids, ref_count = _components_by_nodes(codes)
+        assert count == ref_count and np.array_equal(ids, ref_ids), trial
+        _, inv = np.unique(codes.ravel(), return_inverse=True)  # the ranked route of LineSet._chain
+        nodes = inv.reshape(k, 2)
+        n_uniq = int(nodes.max()) + 1
+        loop = nodes[:, 0] == nodes[:, 1]
+        deg = np.bincount(nodes[~loop].ravel(), minlength=n_uniq)
+        split = (deg[nodes] != 2) | loop[:, None]
+        nodes = nodes.copy()
+        nodes[split] = n_uniq + np.arange(int(split.sum()))
+        r_ids, r_count = K.chain_ids(nodes, n_uniq + int(split.sum()))
+        assert r_count == count and np.array_equal(r_ids, ids), trial
+
+
+def test_line_sets_chain_the_same_by_either_route(bumpy_torus):
+    cam = (6.0, 2.0, 3.0)
+    sets = [*_field_sets(bumpy_torus), apparent_ridges(bumpy_torus, camera=cam, min_integral=0.0),
+            contours(bumpy_torus, camera=cam), suggestive_contours(bumpy_torus, camera=cam)]  # fmt: skip
+    hashed = []
+    for ls in sets:
+        fresh = ls.subset(np.ones(len(ls), dtype=bool))
+        ids, n = fresh._ids()
+        hashed.append(fresh._ids_only is not None)
+        ranked, n_ranked, _ = ls.subset(np.ones(len(ls), dtype=bool))._chain()
+        assert n == n_ranked and np.array_equal(ids, ranked)
+    assert all(hashed)  # including gate cuts and three-crossing faces (points inside faces)
+
+
+def test_compiled_integral_filter_equals_the_line_integrals(bumpy_torus):
+    """The one-pass mask of filter_integral against line_integrals (numpy norm and bincount), bit for bit."""
+    from meshlines import _kernels_lines as K
+
+    for ls in _field_sets(bumpy_torus):
+        ids, n = ls._ids()
+        S = ls.line_integrals()
+        for t in (0.0, float(np.median(S)), float(S.max()), float(S.max()) + 1.0):
+            keep = K.integral_keep(
+                ids, n, np.ascontiguousarray(ls.positions), np.ascontiguousarray(ls.strength), t
+            )
+            assert np.array_equal(keep, S[ids] >= t)
+        assert np.array_equal(
+            ls.filter_integral(float(np.median(S))).faces, ls.subset(S[ids] >= np.median(S)).faces
+        )
