@@ -234,18 +234,23 @@ def node_codes(verts, bary, types, n, n_types):
 
 
 @njit(**_JIT)
+def _root(parent, a):
+    """Root of ``a`` in the union-find forest ``parent``, halving the path on the way."""
+    while parent[a] != a:
+        parent[a] = parent[parent[a]]
+        a = parent[a]
+    return a
+
+
+@njit(**_JIT)
 def chain_ids(nodes, n_nodes):
     """Connected components of the graph with the segments ``nodes`` (k, 2) as edges, numbered in the order
     of their first segment (as ``LineSet._chain`` numbers them): segment ids (k,) and their count."""
     parent = np.arange(n_nodes)
     for s in range(nodes.shape[0]):
         a, b = nodes[s, 0], nodes[s, 1]
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        while parent[b] != b:
-            parent[b] = parent[parent[b]]
-            b = parent[b]
+        a = _root(parent, a)
+        b = _root(parent, b)
         if a != b:
             if a < b:
                 parent[b] = a
@@ -347,12 +352,8 @@ def chain_ids_from_keys(keys):
         if deg[h] != 2:
             continue
         a, b = first[h], second[h]
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        while parent[b] != b:
-            parent[b] = parent[parent[b]]
-            b = parent[b]
+        a = _root(parent, a)
+        b = _root(parent, b)
         if a != b:
             if a < b:
                 parent[b] = a
