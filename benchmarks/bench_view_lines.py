@@ -33,15 +33,21 @@ import argparse
 import statistics
 import time
 
-METHODS = (
-    "contours",
-    "suggestive_contours",
-    "suggestive_highlights",
-    "apparent_ridges",
-    "photic_extremum_lines",
-    "laplacian_lines",
-    "isophotes",
-)
+
+def view_methods():
+    """The registry's view-dependent line entries: a ``view`` or ``camera`` parameter, and not the
+    image-space baseline (which takes camera objects and renders)."""
+    import meshlines.methods  # noqa: F401  (registers the line entries)
+    from meshlines import registry
+
+    return [
+        n
+        for n in registry.available("lines")
+        if {"view", "camera"} & set(registry.get(n).defaults)
+        and not getattr(registry.get(n), "camera_objects", False)
+    ]
+
+
 VIEWS = ((0.0, 0.87, 0.5), (0.3, -0.5, 0.81), (-0.6, 0.2, 0.77), (0.5, 0.5, 0.71))
 
 
@@ -59,7 +65,7 @@ def main(argv=None):
     import meshlines.datasets_gen as dg
     import meshlines.methods  # noqa: F401  (registers the line entries)
     from meshlines import Mesh
-    from meshlines.camera import Camera
+    from meshlines.camera import Camera, entry_keywords
     from meshlines.diffgeo import DiffGeo
     from meshlines.registry import get
 
@@ -76,15 +82,16 @@ def main(argv=None):
     rows = []
     total = 0.0
     lines = {}
-    for name in METHODS:
+    for name in view_methods():
         entry = get(name)
         t0 = time.perf_counter()
-        entry.run(mesh, **cams[0].lines_kwargs())
+        entry.run(mesh, **entry.check_params(entry_keywords(entry, cams[0])))
         cold = time.perf_counter() - t0
         times = []
         for cam in cams[1:]:
+            kw = entry.check_params(entry_keywords(entry, cam))
             t0 = time.perf_counter()
-            ls = entry.run(mesh, **cam.lines_kwargs())
+            ls = entry.run(mesh, **kw)
             times.append(time.perf_counter() - t0)
         lines[name] = ls
         med = statistics.median(times)
@@ -159,12 +166,7 @@ def real_rows(target=0.050, repeats=5, rtsc=None):
     if not meshes:
         print("../shared/meshes not found (set MESHLINES_SHARED_MESHES)")
         return
-    names = [
-        n
-        for n in registry.available("lines")
-        if {"view", "camera"} & set(registry.get(n).defaults)
-        and not getattr(registry.get(n), "camera_objects", False)
-    ]
+    names = view_methods()
     print(
         f"{'mesh':<28}{'method':<24}{'median ms':>10}{'min ms':>8}{'segments':>10}  target < {1000 * target:.0f} ms"
         f" (median of {repeats} x {len(VIEWS) - 1} views)"
