@@ -243,26 +243,26 @@ def _root(parent, a):
 
 
 @njit(**_JIT)
-def chain_ids(nodes, n_nodes):
-    """Connected components of the graph with the segments ``nodes`` (k, 2) as edges, numbered in the order
-    of their first segment (as ``LineSet._chain`` numbers them): segment ids (k,) and their count."""
-    parent = np.arange(n_nodes)
-    for s in range(nodes.shape[0]):
-        a, b = nodes[s, 0], nodes[s, 1]
-        a = _root(parent, a)
-        b = _root(parent, b)
-        if a != b:
-            if a < b:
-                parent[b] = a
-            else:
-                parent[a] = b
-    label = np.full(n_nodes, -1, dtype=np.int64)
-    ids = np.empty(nodes.shape[0], dtype=np.int64)
+def _union(parent, a, b):
+    """Join the trees of ``a`` and ``b``; the smaller root becomes the root."""
+    a = _root(parent, a)
+    b = _root(parent, b)
+    if a != b:
+        if a < b:
+            parent[b] = a
+        else:
+            parent[a] = b
+
+
+@njit(**_JIT)
+def _number_components(parent, start):
+    """Segment ids: segment ``s`` belongs to the tree of ``start[s]``; trees are numbered in the order of their
+    first segment. Returns the ids and their count."""
+    label = np.full(parent.shape[0], -1, dtype=np.int64)
+    ids = np.empty(start.shape[0], dtype=np.int64)
     count = 0
-    for s in range(nodes.shape[0]):
-        a = nodes[s, 0]
-        while parent[a] != a:
-            a = parent[a]
+    for s in range(start.shape[0]):
+        a = _root(parent, start[s])
         if label[a] < 0:
             label[a] = count
             count += 1
@@ -271,34 +271,32 @@ def chain_ids(nodes, n_nodes):
 
 
 @njit(**_JIT)
+def chain_ids(nodes, n_nodes):
+    """Connected components of the graph with the segments ``nodes`` (k, 2) as edges, numbered in the order
+    of their first segment (as ``LineSet._chain`` numbers them): segment ids (k,) and their count."""
+    parent = np.arange(n_nodes)
+    for s in range(nodes.shape[0]):
+        _union(parent, nodes[s, 0], nodes[s, 1])
+    return _number_components(parent, nodes[:, 0])
+
+
+@njit(**_JIT)
 def end_keys(verts, bary, bary_bits, faces, types, n, n_types):
     """(k, 2, 4) int64 identity of each end point for the hash chaining: ``(code, 0, 0, 0)`` with the code of
     :func:`node_codes` for a vertex or an edge point, ``(−1 − face, bits(b0), bits(b1), type)`` for a point
     inside the face (``bary_bits`` is ``bary`` viewed as int64). Equal rows iff ``node_keys`` are equal."""
+    codes = node_codes(verts, bary, types, n, n_types)
     k = verts.shape[0]
     out = np.zeros((k, 2, 4), dtype=np.int64)
     for s in range(k):
         for e in range(2):
-            cnt = 0
-            lo = -1
-            hi = -1
-            for c in range(3):
-                if bary[s, e, c] > 0:
-                    cnt += 1
-                    v = verts[s, c]
-                    if lo < 0 or v < lo:
-                        lo = v
-                    if v > hi:
-                        hi = v
-            if cnt == 3:
+            if codes[s, e] >= 0:
+                out[s, e, 0] = codes[s, e]
+            else:
                 out[s, e, 0] = -1 - faces[s]
                 out[s, e, 1] = bary_bits[s, e, 0]
                 out[s, e, 2] = bary_bits[s, e, 1]
                 out[s, e, 3] = types[s]
-            elif cnt == 2:
-                out[s, e, 0] = ((n + lo) * n + hi) * n_types + types[s]
-            else:
-                out[s, e, 0] = (lo * n) * n_types + types[s]
     return out
 
 
@@ -351,26 +349,8 @@ def chain_ids_from_keys(keys):
         h = used[u]
         if deg[h] != 2:
             continue
-        a, b = first[h], second[h]
-        a = _root(parent, a)
-        b = _root(parent, b)
-        if a != b:
-            if a < b:
-                parent[b] = a
-            else:
-                parent[a] = b
-    label = np.full(k, -1, dtype=np.int64)
-    ids = np.empty(k, dtype=np.int64)
-    count = 0
-    for s in range(k):
-        a = s
-        while parent[a] != a:
-            a = parent[a]
-        if label[a] < 0:
-            label[a] = count
-            count += 1
-        ids[s] = label[a]
-    return ids, count
+        _union(parent, first[h], second[h])
+    return _number_components(parent, np.arange(k))
 
 
 @njit(**_JIT)
