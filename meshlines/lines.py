@@ -753,27 +753,13 @@ class LineSet:
         if K is not None:
             # node_keys are dense ranks (np.unique of them is the identity), the components are numbered by
             # their first segment: the numpy route below, without the sparse matrix
-            nodes = self.node_keys()
-            n_uniq = int(nodes.max()) + 1
-            self_loop = nodes[:, 0] == nodes[:, 1]
-            deg = np.bincount(nodes[~self_loop].ravel(), minlength=n_uniq)
-            split = (deg[nodes] != 2) | self_loop[:, None]
-            nodes = nodes.copy()
-            nodes[split] = n_uniq + np.arange(int(split.sum()))
-            ids, count = K.chain_ids(nodes, n_uniq + int(split.sum()))
+            nodes, n_nodes = _split_junctions(self.node_keys(), None)
+            ids, count = K.chain_ids(nodes, n_nodes)
             self._chains = (ids, int(count), nodes)
             return self._chains
         keys = self.node_keys()
         uniq, inv = np.unique(keys.ravel(), return_inverse=True)
-        nodes = inv.reshape(k, 2)
-        self_loop = nodes[:, 0] == nodes[:, 1]
-        deg = np.bincount(nodes[~self_loop].ravel(), minlength=uniq.size)
-        # split junctions and ends: each end at a node of degree != 2 (or of a degenerate segment) gets its
-        # own node
-        split = (deg[nodes] != 2) | self_loop[:, None]
-        nodes = nodes.copy()
-        nodes[split] = uniq.size + np.arange(int(split.sum()))
-        n_nodes = uniq.size + int(split.sum())
+        nodes, n_nodes = _split_junctions(inv.reshape(k, 2), uniq.size)
         A = coo_matrix((np.ones(k), (nodes[:, 0], nodes[:, 1])), shape=(n_nodes, n_nodes))
         _, lab = connected_components(A, directed=False)
         seg_lab = lab[nodes[:, 0]]
@@ -1077,6 +1063,19 @@ def _compiled():
     from . import _kernels_lines
 
     return _kernels_lines
+
+
+def _split_junctions(nodes, n_uniq):
+    """Split junctions and ends of the segment graph ``nodes`` (k, 2) of dense node ids: each end at a node of
+    degree != 2 (or of a self-loop) gets a node of its own. Returns the new nodes and their count; ``n_uniq``
+    (the number of distinct ids) defaults to ``max + 1``."""
+    n_uniq = int(nodes.max()) + 1 if n_uniq is None else int(n_uniq)
+    self_loop = nodes[:, 0] == nodes[:, 1]
+    deg = np.bincount(nodes[~self_loop].ravel(), minlength=n_uniq)
+    split = (deg[nodes] != 2) | self_loop[:, None]
+    nodes = nodes.copy()
+    nodes[split] = n_uniq + np.arange(int(split.sum()))
+    return nodes, n_uniq + int(split.sum())
 
 
 def _kernel_arg(a):

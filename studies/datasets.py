@@ -340,7 +340,8 @@ def cubic_polynomial(
     from meshlines import Mesh
     from meshlines._validation import check_choice, check_int
 
-    check_choice(noise_distribution, ("uniform", "gaussian"), name="noise_distribution")
+    dg = _datasets_gen()
+    check_choice(noise_distribution, dg.noise.NOISE_DISTRIBUTIONS, name="noise_distribution")
     check_choice(parametric_units, ("xy", "unit_square"), name="parametric_units")
     check_choice(folds, ("keep", "resample"), name="folds")
     curve_after_noise = check_int(curve_after_noise, name="curve_after_noise", minimum=0)
@@ -352,7 +353,6 @@ def cubic_polynomial(
         raise ValueError(
             "fix_curve: keeps the fixed path's vertices; it cannot be combined with a rebuilt curve"
         )
-    dg = _datasets_gen()
     surface = dg.random_cubic_surface(delta, rng=rng, n=n)
     path = np.asarray(dg.table1_initial_path(curve, n=n), dtype=np.int64)
     fixed = path if fix_curve else None

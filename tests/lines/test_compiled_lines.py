@@ -11,7 +11,7 @@ import pytest
 import meshlines.datasets_gen as dg
 from meshlines import Mesh
 from meshlines.diffgeo import DiffGeo
-from meshlines.lines import LineSet, LineSetError, zero_crossings, zero_crossings_unsigned
+from meshlines.lines import LineSet, LineSetError, _split_junctions, zero_crossings, zero_crossings_unsigned
 from meshlines.methods.lines_apparent import apparent_ridges
 from meshlines.methods.lines_contours import contours
 from meshlines.methods.lines_suggestive import suggestive_contours
@@ -385,14 +385,7 @@ def test_hash_chaining_equals_the_ranked_chaining():
         ref_ids, ref_count = _components_by_nodes(codes)
         assert count == ref_count and np.array_equal(ids, ref_ids), trial
         _, inv = np.unique(codes.ravel(), return_inverse=True)  # the ranked route of LineSet._chain
-        nodes = inv.reshape(k, 2)
-        n_uniq = int(nodes.max()) + 1
-        loop = nodes[:, 0] == nodes[:, 1]
-        deg = np.bincount(nodes[~loop].ravel(), minlength=n_uniq)
-        split = (deg[nodes] != 2) | loop[:, None]
-        nodes = nodes.copy()
-        nodes[split] = n_uniq + np.arange(int(split.sum()))
-        r_ids, r_count = K.chain_ids(nodes, n_uniq + int(split.sum()))
+        r_ids, r_count = K.chain_ids(*_split_junctions(inv.reshape(k, 2), None))
         assert r_count == count and np.array_equal(r_ids, ids), trial
 
 
